@@ -496,7 +496,9 @@ def alternative_weights_rows(values, benefit, *, cost: str = "epsilon", epsilon=
         eps = _check_cost(cost, epsilon, v.shape[0])
     else:
         v = np.asarray(values, dtype=float)
-        eps = np.broadcast_to(np.asarray(epsilon, dtype=float), (v.shape[0],))
+        eps = np.asarray(epsilon, dtype=float)
+        if eps.shape != (v.shape[0],):
+            eps = np.broadcast_to(eps, (v.shape[0],))
     if cost == "epsilon" and not validate:  # the decision cycle: one vectorised division for all rows
         u = v + eps[:, None]
         for j, b in enumerate(benefit):

@@ -9,7 +9,8 @@ points its LRF has seen (:class:`PointMap`), and executes the one maximising
 ``G(v, w) = sigma(alpha heading + beta dist + gamma vel)``
 (:func:`evaluate_window`). It drives the same unicycle, under the same
 :class:`fahp.unicycle.UnicycleLimits`, as the AHP-family executor; every
-executed arc passes :func:`fahp.world.check_path`. A run ends ``"reached"``,
+executed arc passes :func:`fahp.world.check_path` (through a
+:class:`fahp.world.PathGuard`). A run ends ``"reached"``,
 ``"stalled"`` or ``"max_time"`` (:func:`simulate_dwa`, :func:`navigate_dwa`).
 The weights alpha = 2, beta = 0.2, gamma = 0.2 are ours, not checked against
 the paper. Term-by-term reasoning: ``docs/dwa.md``.
@@ -32,7 +33,7 @@ from .lrf import LRF, scan
 from .result import NavigationResult
 from . import validate
 from .unicycle import UnicycleLimits
-from .world import World, check_path
+from .world import PathGuard, World
 
 __all__ = [
     "DWA",
@@ -341,6 +342,7 @@ class PointMap:
         self._keys: set[int] = set()
         self._points = np.zeros((0, 2))
         self._tree: cKDTree | None = None
+        self._local: list | None = None  # [points then, box lo, box hi, tree, tree of later points]
 
     @property
     def points(self) -> np.ndarray:
@@ -385,17 +387,50 @@ class PointMap:
             s = s[:, 0] * self.shape[1] + s[:, 1]
             state.ravel()[s] = np.maximum(state.ravel()[s], value)
 
+    #: Padding [m] of a local k-d tree's box beyond the query box it is built for.
+    LOCAL_PAD = 2.0
+    #: Points added since the local tree was built that are kept in a second, small tree; more
+    #: than this many rebuild the local tree.
+    RECENT_MAX = 500
+
     def distance(self, xy, bound: float = np.inf) -> np.ndarray:
         """Exact distance from each position (N, 2) to the nearest kept point.
 
         Distances >= ``bound`` are reported as inf (as are all if there is no point).
+        A finite ``bound`` is answered by two k-d trees: one of the points
+        that were within the query box grown by ``bound + LOCAL_PAD`` when it
+        was built (kept until a query leaves that box), and one of the points
+        added since. Every point that can be within ``bound`` of a query is in
+        one of them, and both compute distances as one tree of all points
+        would, so the answer is the whole map's bit for bit. An unbounded
+        query goes to a tree of all points only if no point is within
+        ``LOCAL_PAD``.
         """
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         if len(self._points) == 0 or len(xy) == 0:
             return np.full(len(xy), np.inf)
-        if self._tree is None or self._tree.n != len(self._points):
-            self._tree = cKDTree(self._points)
-        d, _ = self._tree.query(xy, distance_upper_bound=bound)
+        if not math.isfinite(bound):
+            d = self.distance(xy, self.LOCAL_PAD)
+            far = ~np.isfinite(d)
+            if far.any():
+                if self._tree is None or self._tree.n != len(self._points):
+                    self._tree = cKDTree(self._points)
+                d[far] = self._tree.query(xy[far])[0]
+            return d
+        p = self._points
+        lo, hi = xy.min(axis=0) - bound, xy.max(axis=0) + bound
+        local = self._local
+        if (local is None or len(p) - local[0] > self.RECENT_MAX
+                or (lo < local[1]).any() or (hi > local[2]).any()):
+            box_lo, box_hi = lo - self.LOCAL_PAD, hi + self.LOCAL_PAD
+            inside = p[(p[:, 0] >= box_lo[0]) & (p[:, 0] <= box_hi[0]) & (p[:, 1] >= box_lo[1]) & (p[:, 1] <= box_hi[1])]
+            local = self._local = [len(p), box_lo, box_hi, cKDTree(inside) if len(inside) else None, None]
+        if len(p) > local[0] and (local[4] is None or local[4].n != len(p) - local[0]):
+            local[4] = cKDTree(p[local[0]:])
+        d = np.full(len(xy), np.inf)
+        for tree in local[3:]:
+            if tree is not None:
+                d = np.minimum(d, tree.query(xy, distance_upper_bound=bound)[0])
         return d
 
     def classify(self, xy, required: float) -> np.ndarray:
@@ -436,7 +471,7 @@ class PointMap:
     def from_points(cls, points) -> "PointMap":
         """A map of the given points without a grid (every query exact)."""
         pm = cls.__new__(cls)
-        pm.clearance, pm.cell, pm._state, pm._tree = np.nan, np.nan, None, None
+        pm.clearance, pm.cell, pm._state, pm._tree, pm._local = np.nan, np.nan, None, None, None
         pm._points = np.asarray(points, dtype=float).reshape(-1, 2)
         return pm
 
@@ -499,11 +534,11 @@ class _Geometry(NamedTuple):
     vf: np.ndarray
     wf: np.ndarray
     command: tuple[float, float]
-    half: np.ndarray  # (K, n_h): omega t / 2 at the held samples 1..n_h
+    half: np.ndarray  # (nw, n_h): omega t / 2 at the held samples 1..n_h, per omega of ws
     chord: np.ndarray  # (K, n_h): v t sinc(omega t / 2), the same samples
     ask: np.ndarray | None  # (K, n_h) samples within reach; None if all are
-    brake_th: np.ndarray  # (K, nb + 1): heading change along the braking manoeuvre
-    brake_half: np.ndarray  # (K, nb): half the heading change of each braking step
+    brake_th: np.ndarray  # (nw, nb + 1): heading change along the braking manoeuvre, per omega
+    brake_half: np.ndarray  # (nw, nb): half the heading change of each braking step, per omega
     brake_chord: np.ndarray  # (K, nb): chord of each braking step
 
 
@@ -520,21 +555,25 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
     vs, ws = window_samples(dwa, v0, w0)
     V, W = np.meshgrid(vs, ws, indexing="ij")
     vf, wf = V.ravel(), W.ravel()
+    nv = vs.size
     n_h = dwa.horizon_steps
     t = np.arange(n_h + 1) * dt
-    half = np.multiply.outer(wf, 0.5 * t)
-    chord = np.multiply.outer(vf, t) * _sinc(half)
+    # Sample k of the grid is (vs[k // nw], ws[k % nw]): what depends on omega alone is computed
+    # once per omega (the same products, so the same numbers) and repeated over the speeds.
+    half = np.multiply.outer(ws, 0.5 * t)
+    chord = np.multiply.outer(vf, t) * np.tile(_sinc(half), (nv, 1))
     reach = max(dwa.clearance_cap, lim.v_max**2 / (2.0 * lim.a_max))
     steps = np.arange(n_h + 1)
     ask = ((steps[None, :] >= 1) & ((steps[None, :] - 1) * vf[:, None] * dt <= reach))[:, 1:]
     k = np.arange(dwa.brake_steps)
     v_tail = np.maximum(0.0, vf[:, None] - k * lim.a_max * dt)
-    w_tail = np.sign(wf)[:, None] * np.maximum(0.0, np.abs(wf)[:, None] - k * lim.alpha_max * dt)
+    w_tail = np.sign(ws)[:, None] * np.maximum(0.0, np.abs(ws)[:, None] - k * lim.alpha_max * dt)
     dth = w_tail * dt
-    brake_th = np.concatenate([np.zeros((vf.size, 1)), np.cumsum(dth, axis=1)], axis=1)
+    brake_th = np.concatenate([np.zeros((ws.size, 1)), np.cumsum(dth, axis=1)], axis=1)
     geometry = _Geometry(vs, ws, vf, wf, braking_command(v0, w0, lim, dt),
                          np.ascontiguousarray(half[:, 1:]), np.ascontiguousarray(chord[:, 1:]),
-                         None if ask.all() else ask, brake_th, 0.5 * dth, v_tail * dt * _sinc(0.5 * dth))
+                         None if ask.all() else ask, brake_th, 0.5 * dth,
+                         v_tail * dt * np.tile(_sinc(0.5 * dth), (nv, 1)))
     for a in geometry:
         if isinstance(a, np.ndarray):
             a.setflags(write=False)
@@ -617,20 +656,16 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     # _held), and braking manoeuvres (rollout). Samples of the held
     # trajectories beyond arc length `reach` cannot change the decision: the
     # dist term saturates at clearance_cap, and admissibility needs
-    # dist >= v^2 / (2 a_max) only; those are not computed (geo.ask).
-    if geo.ask is None:
-        ang = pose[2] + geo.half
-        x_h = pose[0] + geo.chord * np.cos(ang)
-        y_h = pose[1] + geo.chord * np.sin(ang)
-    else:
-        ang = pose[2] + geo.half[geo.ask]
-        x_h, y_h = np.zeros(geo.ask.shape), np.zeros(geo.ask.shape)
-        x_h[geo.ask] = pose[0] + geo.chord[geo.ask] * np.cos(ang)
-        y_h[geo.ask] = pose[1] + geo.chord[geo.ask] * np.sin(ang)
+    # dist >= v^2 / (2 a_max) only; those are not asked about (geo.ask).
+    # The angles depend on omega alone: their cos and sin are taken once per omega.
+    ang = pose[2] + geo.half
+    x_h = (pose[0] + geo.chord.reshape(nv, nw, -1) * np.cos(ang)).reshape(nv * nw, -1)
+    y_h = (pose[1] + geo.chord.reshape(nv, nw, -1) * np.sin(ang)).reshape(nv * nw, -1)
     th_b = pose[2] + geo.brake_th
     mid = th_b[:, :-1] + geo.brake_half
-    x_b = pose[0] + np.cumsum(geo.brake_chord * np.cos(mid), axis=1)
-    y_b = pose[1] + np.cumsum(geo.brake_chord * np.sin(mid), axis=1)
+    x_b = pose[0] + np.cumsum((geo.brake_chord.reshape(nv, nw, -1) * np.cos(mid)).reshape(nv * nw, -1), axis=1)
+    y_b = pose[1] + np.cumsum((geo.brake_chord.reshape(nv, nw, -1) * np.sin(mid)).reshape(nv * nw, -1), axis=1)
+    th_end = np.tile(th_b[:, -1], nv)
 
     required = radius + dwa.margin
     pmap = points if isinstance(points, PointMap) else PointMap.from_points(points)
@@ -671,7 +706,7 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     admissible = brake_free & fox
 
     bearing = np.arctan2(goal[1] - y_b[:, -1], goal[0] - x_b[:, -1])
-    heading = 1.0 - np.abs(wrap_angle(bearing - th_b[:, -1])) / np.pi
+    heading = 1.0 - np.abs(wrap_angle(bearing - th_end)) / np.pi
     clear = np.minimum(dist, dwa.clearance_cap)
     vel = vf / lim.v_max
 
@@ -790,6 +825,7 @@ def simulate_dwa(world: World, dwa: DWA = DWA(), lrf: LRF = LRF(), *, sense=None
     pose[2] = wrap_angle(pose[2])
     dt = dwa.dt
     memory = PointMap(world.bounds, radius + dwa.margin)
+    guard = PathGuard(world, radius)
     v, w = 0.0, 0.0
     path, vs, ws, times, cpus = [pose.copy()], [], [], [], []
     emergency = 0
@@ -811,7 +847,7 @@ def simulate_dwa(world: World, dwa: DWA = DWA(), lrf: LRF = LRF(), *, sense=None
         emergency += win.choice is None
         v, w = win.command
         arc = _executed_arc(pose, v, w, dt)
-        check_path(world, arc[:, :2], radius)
+        guard.check(arc[:, :2])
         pose = arc[-1].copy()
         pose[2] = wrap_angle(pose[2])
         path.append(pose)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -380,6 +381,24 @@ def shortest_path(world: World, radius: float | None = None) -> ShortestPath:
     5.0
     """
     r = world.robot.radius if radius is None else validate.positive(radius, "radius")
+    try:
+        hash(world)
+    except TypeError:  # a World holding something unhashable: not remembered
+        return _shortest_path(world, r)
+    return _remembered(world, r)
+
+
+@lru_cache(maxsize=1024)
+def _remembered(world: World, r: float) -> ShortestPath:
+    """:func:`_shortest_path`, remembered per (world, radius): a world's path is asked for by the
+    world generator, the benchmark and the notebooks' figures (the path is read-only)."""
+    sp = _shortest_path(world, r)
+    sp.path.setflags(write=False)
+    return sp
+
+
+def _shortest_path(world: World, r: float) -> ShortestPath:
+    """:func:`shortest_path` with the clearance ``r`` validated."""
     start, goal = np.array(world.start[:2]), np.array(world.goal)
     unreachable = ShortestPath(math.inf, np.empty((0, 2)), "unreachable")
     ends = np.array([start, goal])

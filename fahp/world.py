@@ -73,6 +73,7 @@ __all__ = [
     "Obstacle",
     "World",
     "CollisionError",
+    "PathGuard",
     "world_from_dict",
     "world_to_dict",
     "load_world",
@@ -1236,6 +1237,43 @@ def check_path(world: World, xy, radius: float) -> float:
             f"{world.describe(int(owner[i]))} (clearance {dist[i]:.6g} m < radius {_fmt(radius)} m)"
         )
     return float(dist.min())
+
+
+class PathGuard:
+    """:func:`check_path` for a run made of many short moves, skipping the moves it has already certified.
+
+    The clearance is 1-Lipschitz: a point within ``c - radius`` of a point of
+    clearance ``c`` has clearance at least ``radius``. After each exact check
+    the guard keeps the ball round the checked polyline's last vertex whose
+    radius is the polyline's clearance minus ``radius`` (less 2e-9 for
+    rounding); a later polyline lying entirely inside that ball is certified
+    without a query, and any other goes through :func:`check_path` (which
+    raises :class:`CollisionError` as usual). Exactly the moves
+    :func:`check_path` accepts pass.
+
+    Parameters
+    ----------
+    world : World
+    radius : float
+        Required clearance [m], >= 0.
+    """
+
+    def __init__(self, world: World, radius: float):
+        self.world = world
+        self.radius = validate.non_negative(radius, "radius")
+        self._centre = np.zeros(2)
+        self._reach = -math.inf
+
+    def check(self, xy) -> None:
+        """Verify one polyline (N, 2), as :func:`check_path` does."""
+        pts = np.asarray(xy, dtype=float)
+        if pts.ndim == 2 and pts.shape[1] == 2 and len(pts) and self._reach > 0:
+            d = np.hypot(pts[:, 0] - self._centre[0], pts[:, 1] - self._centre[1])
+            if d.max() <= self._reach:  # NaN compares False: checked below
+                return
+        m = check_path(self.world, pts, self.radius)
+        self._centre = pts[-1].copy()
+        self._reach = m - self.radius - 2.0 * _PATH_TOL
 
 
 def occupancy_grid(

@@ -364,6 +364,23 @@ def test_pointmap_is_exact():
     assert len(pm.points) <= len(pts)
 
 
+def test_pointmap_local_trees_answer_as_the_whole_map():
+    # Bounded queries use a k-d tree of the points near the queries, kept between queries; the answers
+    # are those of a tree of all points, bit for bit, wherever the queries move and whenever points come.
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(8)
+    pm = PointMap((0, 0, 20, 20), 0.35)
+    for step in range(30):
+        if step % 3 == 0:
+            pm.add(rng.uniform(0, 20, (40, 2)))
+        centre = rng.uniform(0, 20, 2)
+        q = centre + rng.uniform(-1.5, 1.5, (200, 2))
+        bound = float(rng.choice([0.35, 0.8, 2.5, np.inf]))
+        want, _ = cKDTree(pm.points).query(q, distance_upper_bound=bound)
+        assert np.array_equal(pm.distance(q, bound), want)
+
+
 def test_pointmap_rejects_points_outside_its_bounds():
     pm = PointMap((0, 0, 2, 2), 0.35)
     pm.add([[0.0, 0.0], [2.0, 2.0]])  # on the walls is fine

@@ -302,3 +302,12 @@ def test_matches_the_mitred_reference(world):
     assert res.lower_bound <= ref + 1e-9
     # ... and ours is never longer than it beyond the arc discretisation: no route is missed.
     assert res.length <= ref * (1 + ARC_EXCESS) + 1e-9
+
+
+def test_shortest_path_is_remembered_per_world_and_radius():
+    w = World("remembered", (0, 0, 10, 10), (Rect(4, 2, 2, 6),), (1, 5, 0), (9, 5))
+    a = shortest_path(w)
+    assert shortest_path(w) is a  # the generator, the benchmark and the figures ask for the same path
+    assert shortest_path(w, radius=0.2) is not a and shortest_path(w, radius=0.2).length < a.length
+    with pytest.raises(ValueError, match="read-only"):
+        a.path[0, 0] = 5.0  # a remembered path cannot be changed by a caller

@@ -18,6 +18,7 @@ from fahp.world import (
     Rect,
     Robot,
     World,
+    PathGuard,
     check_path,
     clearance,
     load_world,
@@ -570,6 +571,41 @@ def test_check_path_point_robot_cannot_pass_through():
     with pytest.raises(CollisionError, match="touches or crosses obstacle 0"):
         check_path(w, [[4.5, 4.5], [5.5, 5.5]], 0.0)
     assert check_path(w, [[3, 3], [3, 7]], 0.0) == pytest.approx(1.0)
+
+
+@SLOW
+@given(random_world(), st.lists(st.tuples(st.floats(0, 10), st.floats(0, 10)), min_size=2, max_size=40),
+       st.floats(0.0, 0.6))
+def test_path_guard_accepts_exactly_what_check_path_accepts(world, pts, radius):
+    # A walk of short moves: each move goes through the guard and through check_path itself.
+    guard = PathGuard(world, radius)
+    xy = np.array(pts)
+    for a, b in zip(xy[:-1], xy[1:]):
+        move = np.array([a, a + 0.2 * (b - a), b])
+        try:
+            check_path(world, move, radius)
+        except CollisionError:
+            with pytest.raises(CollisionError):
+                guard.check(move)
+        else:
+            guard.check(move)
+
+
+def test_path_guard_certifies_moves_inside_its_ball(monkeypatch):
+    import fahp.world as world_mod
+
+    w = box_world([Rect(4, 4, 2, 2)])
+    calls = []
+    monkeypatch.setattr(world_mod, "check_path", lambda *a: calls.append(a) or check_path(*a))
+    guard = PathGuard(w, 0.3)
+    guard.check([[2, 2], [2.1, 2.1]])  # checked exactly: clearance 2.0 (the walls x = 0, y = 0)
+    guard.check([[2.1, 2.1], [2.5, 2.2], [3.0, 2.0]])  # within 1.7 m of (2.1, 2.1): certified, no query
+    assert len(calls) == 1
+    with pytest.raises(CollisionError, match="segment 0"):
+        guard.check([[3.0, 2.0], [4.5, 4.5]])  # leaves the ball: checked exactly, and it enters the rect
+    assert len(calls) == 2
+    with pytest.raises(ValueError, match="radius"):
+        PathGuard(w, -1.0)
 
 
 def test_check_path_validates_input():
