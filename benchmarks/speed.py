@@ -135,8 +135,12 @@ def _dwa_rows(world, pose, repeat):
     pts = dwa.scan_points(world, pose)
     vel = (0.3, 0.0)
     t = median_time(lambda: dwa.evaluate_window(d, pose, vel, world.goal, pts, world.robot.radius), repeat, 10)
+    run = dwa.navigate_dwa(world, d)  # a whole factory run: the window on the point memory, as the benchmark runs it
+    per_cycle = float(np.median(run.cycle_cpu))
     return [{"quantity": "DWA cycle (velocity window)", "value": t * 1e6, "unit": "us",
-             "n": d.v_samples * d.omega_samples, "note": "all (v, omega) samples rolled out and scored"}]
+             "n": d.v_samples * d.omega_samples, "note": "all (v, omega) samples rolled out and scored"},
+            {"quantity": "DWA cycle in a factory run (scan + memory + window)", "value": per_cycle * 1e6, "unit": "us",
+             "n": run.v.size, "note": f"median CPU per cycle over the {run.v.size} cycles of one run, status {run.status}"}]
 
 
 def machine() -> list[dict]:

@@ -170,10 +170,14 @@ def _cmd_benchmark(args) -> int:
 
     if args.worlds < 1:
         raise CliError(f"--worlds must be >= 1, got {args.worlds}")
+    if args.base_seed < 0:
+        raise CliError(f"--base-seed must be >= 0, got {args.base_seed}")
+    if args.processes < 1:
+        raise CliError(f"--processes must be >= 1, got {args.processes}")
     _check_out(args.out)
     df = benchmark.run_benchmark(default_worlds(args.worlds, args.base_seed), args.planners, processes=args.processes)
     out = args.out or str(paths.RESULTS / f"benchmark-{args.worlds}.csv")
-    df.to_csv(out, index=False, float_format="%.6f")
+    benchmark.write_csv(df, out)  # the columns and float format of data/results/benchmark.csv
     print(benchmark.summary(df).round(3).to_string())
     print(f"wrote {out}")
     return 0
@@ -346,7 +350,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--base-seed", type=int, default=0)
     b.add_argument("--planners", nargs="*", default=None, choices=tuple(registry.BENCHMARK),
                    help="subset of planners (default all)")
-    b.add_argument("--processes", type=int, default=2)
+    b.add_argument("--processes", type=int, default=2,
+                   help="worker processes (default 2); the table is the same whatever the number")
     b.add_argument("--out", default=None, help="CSV path (default data/results/benchmark-N.csv)")
     b.set_defaults(func=_cmd_benchmark)
     return p

@@ -342,7 +342,7 @@ class PointMap:
         self._keys: set[int] = set()
         self._points = np.zeros((0, 2))
         self._tree: cKDTree | None = None
-        self._local: list | None = None  # [points then, box lo, box hi, tree, tree of later points]
+        self._local: tuple | None = None  # (points then, box lo, box hi, tree) of :meth:`distance`
 
     @property
     def points(self) -> np.ndarray:
@@ -388,23 +388,19 @@ class PointMap:
             state.ravel()[s] = np.maximum(state.ravel()[s], value)
 
     #: Padding [m] of a local k-d tree's box beyond the query box it is built for.
-    LOCAL_PAD = 2.0
-    #: Points added since the local tree was built that are kept in a second, small tree; more
-    #: than this many rebuild the local tree.
-    RECENT_MAX = 500
+    LOCAL_PAD = 0.5
 
     def distance(self, xy, bound: float = np.inf) -> np.ndarray:
         """Exact distance from each position (N, 2) to the nearest kept point.
 
         Distances >= ``bound`` are reported as inf (as are all if there is no point).
-        A finite ``bound`` is answered by two k-d trees: one of the points
-        that were within the query box grown by ``bound + LOCAL_PAD`` when it
-        was built (kept until a query leaves that box), and one of the points
-        added since. Every point that can be within ``bound`` of a query is in
-        one of them, and both compute distances as one tree of all points
-        would, so the answer is the whole map's bit for bit. An unbounded
-        query goes to a tree of all points only if no point is within
-        ``LOCAL_PAD``.
+        A finite ``bound`` is answered by a k-d tree of only the points within
+        the query box grown by ``bound + LOCAL_PAD``, kept until a point is
+        added or a query leaves the box: every point that can be within
+        ``bound`` of a query is in it, and the tree computes each distance as
+        a tree of all points would, so the answer is the whole map's bit for
+        bit. An unbounded query goes to a tree of all points only if no point
+        is within ``LOCAL_PAD``.
         """
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         if len(self._points) == 0 or len(xy) == 0:
@@ -420,18 +416,13 @@ class PointMap:
         p = self._points
         lo, hi = xy.min(axis=0) - bound, xy.max(axis=0) + bound
         local = self._local
-        if (local is None or len(p) - local[0] > self.RECENT_MAX
-                or (lo < local[1]).any() or (hi > local[2]).any()):
+        if local is None or local[0] != len(p) or (lo < local[1]).any() or (hi > local[2]).any():
             box_lo, box_hi = lo - self.LOCAL_PAD, hi + self.LOCAL_PAD
             inside = p[(p[:, 0] >= box_lo[0]) & (p[:, 0] <= box_hi[0]) & (p[:, 1] >= box_lo[1]) & (p[:, 1] <= box_hi[1])]
-            local = self._local = [len(p), box_lo, box_hi, cKDTree(inside) if len(inside) else None, None]
-        if len(p) > local[0] and (local[4] is None or local[4].n != len(p) - local[0]):
-            local[4] = cKDTree(p[local[0]:])
-        d = np.full(len(xy), np.inf)
-        for tree in local[3:]:
-            if tree is not None:
-                d = np.minimum(d, tree.query(xy, distance_upper_bound=bound)[0])
-        return d
+            local = self._local = (len(p), box_lo, box_hi, cKDTree(inside) if len(inside) else None)
+        if local[3] is None:
+            return np.full(len(xy), np.inf)
+        return local[3].query(xy, distance_upper_bound=bound)[0]
 
     def classify(self, xy, required: float) -> np.ndarray:
         """Grid verdict per position (N, 2): 0 surely free, 1 undecided, 2 surely blocked.

@@ -333,6 +333,16 @@ def _readonly(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
+def _shape_box(ob) -> tuple[tuple[float, float], tuple[float, float]]:
+    """``((xmin, ymin), (xmax, ymax))`` of one obstacle [m]."""
+    if isinstance(ob, Rect):
+        return (ob.x, ob.y), (ob.x + ob.width, ob.y + ob.height)
+    if isinstance(ob, Circle):
+        return (ob.x - ob.radius, ob.y - ob.radius), (ob.x + ob.radius, ob.y + ob.radius)
+    xs, ys = zip(*ob.vertices)
+    return (min(xs), min(ys)), (max(xs), max(ys))
+
+
 @dataclass(frozen=True)
 class World:
     """A walled rectangular workspace with obstacles, a start pose and a goal.
@@ -361,9 +371,11 @@ class World:
     ValueError
         If the bounds are degenerate or a side is shorter than
         :data:`MIN_WORLD_SIDE` or 4 robot radii, any value is not finite or
-        a coordinate exceeds ``fahp.validate.MAX_COORD`` (1e6 m), or the
-        start or goal lies outside the bounds, inside an obstacle, or closer
-        than ``robot.radius`` to an obstacle or wall. A start heading outside
+        a coordinate exceeds ``fahp.validate.MAX_COORD`` (1e6 m), an obstacle
+        lies entirely outside the bounds (it could never matter: most likely
+        a unit or coordinate mistake), or the start or goal lies outside the
+        bounds, inside an obstacle, or closer than ``robot.radius`` to an
+        obstacle or wall. A start heading outside
         [-pi, pi) is wrapped.
 
     Notes
@@ -408,6 +420,19 @@ class World:
             if not isinstance(ob, (Rect, Circle, Polygon)):
                 raise ValueError(f"obstacle {i}: expected Rect, Circle or Polygon, got {type(ob).__name__}")
         object.__setattr__(self, "obstacles", obstacles)
+        for i, ob in enumerate(obstacles):
+            lo, hi = _shape_box(ob)
+            if isinstance(ob, Circle):  # exact for a circle: its centre's distance to the bounds rectangle
+                gap = math.hypot(max(bounds[0] - ob.x, 0.0, ob.x - bounds[2]), max(bounds[1] - ob.y, 0.0, ob.y - bounds[3]))
+                outside = gap > ob.radius
+            else:
+                outside = lo[0] > bounds[2] or lo[1] > bounds[3] or hi[0] < bounds[0] or hi[1] < bounds[1]
+            if outside:
+                # Outside the walls it could never matter: most likely a unit or coordinate mistake.
+                raise ValueError(
+                    f"obstacle {i} ({ob.type_name}) lies entirely outside the bounds "
+                    f"[{_fmt(bounds[0])}, {_fmt(bounds[1])}, {_fmt(bounds[2])}, {_fmt(bounds[3])}]"
+                )
         x, y, heading = validate.numbers(self.start, "start", 3, "[x, y, heading]")
         start = (validate.coordinate(x, "start[0]"), validate.coordinate(y, "start[1]"), heading)
         # A huge heading (1e18) would swallow the beam offsets added to it: wrap it on load.

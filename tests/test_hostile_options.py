@@ -41,6 +41,8 @@ CASES = [
     (["navigate", WORLD, "--out", str(ROOT / "no-such-folder" / "r.json")], "does not exist"),
     (["navigate", WORLD, "--out", str(ROOT / "data")], "is a directory"),
     (["benchmark", "--worlds", "1", "--out", ""], "--out is empty"),
+    *[(["benchmark", "--worlds", "1", "--processes", n], "--processes must be >= 1") for n in ("0", "-2")],
+    (["benchmark", "--worlds", "1", "--base-seed", "-1"], "--base-seed must be >= 0"),
     *[(["navigate", WORLD, "--steep-deg", x], "--steep-deg must be a finite angle in (0, 180)")
       for x in ("0", "180", "-5", "nan", "inf", "1e400")],
 ]

@@ -688,3 +688,19 @@ def test_segments_clearance_cap_agrees_with_the_uncapped_distance():
         np.testing.assert_allclose(segments_clearance(w, P, Q, cap=cap), np.minimum(full, cap))
     with pytest.raises(ValueError, match="cap"):
         segments_clearance(w, P, Q, cap=-1)
+
+
+@pytest.mark.parametrize("ob, name", [({"rect": [20, 20, 1, 1]}, "rect"), ({"circle": [20, 5, 1]}, "circle"),
+                                      ({"circle": [10.8, 10.8, 1]}, "circle"),  # its box overlaps the corner, it does not
+                                      ({"polygon": [[-5, 1], [-4, 1], [-4, 2]]}, "polygon")])
+def test_obstacle_entirely_outside_the_bounds_is_refused(ob, name):
+    d = {"name": "t", "bounds": [0, 0, 10, 10], "obstacles": [{"circle": [5, 5, 1]}, ob], "start": [1, 1, 0], "goal": [9, 2]}
+    with pytest.raises(ValueError, match=rf"obstacle 1 \({name}\) lies entirely outside the bounds \[0, 0, 10, 10\]"):
+        world_from_dict(d)
+
+
+@pytest.mark.parametrize("ob", [{"rect": [9.5, 5, 2, 1]}, {"circle": [10.5, 5, 1]}, {"circle": [10.7, 10.7, 1]},
+                                {"polygon": [[9, 4], [12, 4], [12, 6]]}])
+def test_obstacle_partly_inside_the_bounds_is_kept(ob):
+    d = {"name": "t", "bounds": [0, 0, 10, 10], "obstacles": [ob], "start": [1, 1, 0], "goal": [5, 2]}
+    assert len(world_from_dict(d).obstacles) == 1
