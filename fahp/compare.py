@@ -1,4 +1,4 @@
-"""The paper's comparison (Table 8) and its claims, for every planner on one world.
+"""The paper's comparison (Table 8) for every planner on one world (its claims: :mod:`fahp.placements`).
 
 Rows: the four AHP/FAHP runs, APF, the unicycle go-to-goal baseline and DWA,
 as :data:`fahp.registry.TABLE8` lists them. Every row is judged twice:
@@ -22,7 +22,7 @@ import pandas as pd
 from . import metrics, registry
 from .execute import execute
 
-__all__ = ["ROWS", "run_all", "table8", "claims"]
+__all__ = ["ROWS", "run_all", "table8"]
 
 ROWS = tuple(registry.TABLE8)
 
@@ -77,33 +77,3 @@ def table8(world, results: dict) -> pd.DataFrame:
     t.columns = pd.MultiIndex.from_tuples(t.columns)
     t.index.name = "method"
     return t
-
-
-def claims(t: pd.DataFrame) -> pd.DataFrame:
-    """The paper's four claims about Table 8, checked on the ideal paths of ``t``.
-
-    Returns
-    -------
-    DataFrame
-        One row per claim: ``claim``, ``holds`` (bool) and the numbers behind it.
-    """
-    d = t[("ideal", "distance_m")]
-    s = t[("ideal", "safety_score")]
-    k = t[("ideal", "steep_turns")]
-    reached = t[("ideal", "status")] == "reached"
-    cand = [n for n in ("AHP_dist", "AHP_safety", "FAHP_dist", "FAHP_safety", "APF") if n in t.index]
-    dd = d[cand][reached[cand]]
-    rows = [
-        ("FAHP_dist travels the shortest distance (among the paper's methods)",
-         bool(len(dd) and dd.idxmin() == "FAHP_dist"), f"shortest: {dd.idxmin()} {dd.min():.2f} m; FAHP_dist {d['FAHP_dist']:.2f} m"),
-        ("FAHP_safety is the safest",
-         bool(s[cand].idxmax() == "FAHP_safety"), f"FAHP_safety {s['FAHP_safety']:.2f}; best other {s[cand].drop('FAHP_safety').max():.2f}"),
-        ("APF makes by far the most steep turns",
-         bool(k[cand].idxmax() == "APF" and k["APF"] >= 2 * k[cand].drop("APF").max()),
-         f"APF {k['APF']}; most among the others {k[cand].drop('APF').max()}"),
-        ("FAHP improves on AHP for the distance preference (shorter)",
-         bool(d["FAHP_dist"] < d["AHP_dist"]), f"FAHP_dist {d['FAHP_dist']:.2f} m vs AHP_dist {d['AHP_dist']:.2f} m"),
-        ("FAHP improves on AHP for the safety preference (safer)",
-         bool(s["FAHP_safety"] > s["AHP_safety"]), f"FAHP_safety {s['FAHP_safety']:.2f} vs AHP_safety {s['AHP_safety']:.2f}"),
-    ]
-    return pd.DataFrame(rows, columns=["claim", "holds", "numbers"])

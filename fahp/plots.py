@@ -15,7 +15,7 @@ from . import paths
 __all__ = [
     "COLUMN", "FULL", "COLORS", "LINESTYLES", "KIND_FACES", "set_style", "savefig", "tfn", "tfn_ticks", "possibility", "hierarchy",
     "world", "world_key", "path", "compare_paths", "mark_end", "differing_region", "zoom", "scan", "robot", "lrf_frame",
-    "subgoal_safety", "threshold_curve", "surface", "potential_map", "boxplots", "failure_title", "speed_kind",
+    "subgoal_safety", "threshold_curve", "potential_map", "boxplots", "failure_title", "speed_kind",
     "speed_bars", "SUMMARY_METRICS", "summary", "paths_figure", "safety_figure",
 ]
 
@@ -370,25 +370,6 @@ def threshold_curve(ax, results: dict, thresholds=None, used=None, paper=None):
     ax.set_ylabel("steep turns [-]")
     ax.set_ylim(-0.5, ax.get_ylim()[1] * 1.5)  # room for the legend above the curves
     ax.legend(fontsize=6, ncol=2, loc="upper right")
-    return ax
-
-
-def surface(ax, field, values, stride: int = 6, cap=None, zlabel="potential [-]"):
-    """Draw one potential of a :class:`fahp.apf.PotentialField` as a 3-D surface (Figure 13a–c).
-
-    ``stride`` subsamples the grid for a light PDF; ``cap`` clips the values
-    (the repulsive potential is unbounded at the obstacles).
-    """
-    z = np.asarray(values)[::stride, ::stride]
-    if cap is not None:
-        z = np.minimum(z, cap)
-    X, Y = np.meshgrid(field.xs[::stride], field.ys[::stride])
-    ax.plot_surface(X, Y, z, cmap="viridis", linewidth=0, antialiased=False, rcount=z.shape[0], ccount=z.shape[1])
-    ax.set_xlabel("$x$ [m]", labelpad=-8)
-    ax.set_ylabel("$y$ [m]", labelpad=-6)
-    ax.set_zlabel(zlabel, labelpad=-8)
-    ax.tick_params(pad=-3)
-    ax.view_init(elev=35, azim=-60)
     return ax
 
 
