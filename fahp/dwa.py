@@ -346,8 +346,10 @@ class PointMap:
 
     @property
     def points(self) -> np.ndarray:
-        """The kept points, shape (M, 2) [m]."""
-        return self._points
+        """The kept points, shape (M, 2) [m] (a read-only view: the map's trees are built from them)."""
+        view = self._points.view()
+        view.setflags(write=False)
+        return view
 
     def add(self, points) -> None:
         """Remember new hit points (world frame, shape (M, 2))."""
@@ -399,13 +401,20 @@ class PointMap:
         added or a query leaves the box: every point that can be within
         ``bound`` of a query is in it, and the tree computes each distance as
         a tree of all points would, so the answer is the whole map's bit for
-        bit. An unbounded query goes to a tree of all points only if no point
-        is within ``LOCAL_PAD``.
+        bit. An unbounded query (``bound = inf``) goes to a tree of all points
+        only for the positions with no point within ``LOCAL_PAD``.
+
+        Raises
+        ------
+        ValueError
+            If a position is not finite or ``bound`` is not >= 0 (inf allowed).
         """
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if not bound >= 0:
+            raise ValueError(f"bound must be >= 0 (inf for none), got {bound!r}")
         if len(self._points) == 0 or len(xy) == 0:
             return np.full(len(xy), np.inf)
-        if not math.isfinite(bound):
+        if bound == math.inf:
             d = self.distance(xy, self.LOCAL_PAD)
             far = ~np.isfinite(d)
             if far.any():
@@ -415,6 +424,8 @@ class PointMap:
             return d
         p = self._points
         lo, hi = xy.min(axis=0) - bound, xy.max(axis=0) + bound
+        if not (np.isfinite(lo).all() and np.isfinite(hi).all()):  # NaN propagates through min and max
+            raise ValueError("positions must be finite")
         local = self._local
         if local is None or local[0] != len(p) or (lo < local[1]).any() or (hi > local[2]).any():
             box_lo, box_hi = lo - self.LOCAL_PAD, hi + self.LOCAL_PAD

@@ -366,7 +366,9 @@ def shortest_path(world: World, radius: float | None = None) -> ShortestPath:
         exists, including when the start or goal itself is closer than
         ``radius`` to an obstacle or wall. See docs/shortest.md for the
         method and its error bound (``length`` exceeds the true infimum by a
-        factor of at most ``1 + ARC_EXCESS``).
+        factor of at most ``1 + ARC_EXCESS``). Results are remembered per
+        (world, radius) and shared: the same world asks once
+        (``shortest_path(w) is shortest_path(w)``; the path is read-only).
 
     Raises
     ------

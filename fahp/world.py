@@ -372,8 +372,9 @@ class World:
         If the bounds are degenerate or a side is shorter than
         :data:`MIN_WORLD_SIDE` or 4 robot radii, any value is not finite or
         a coordinate exceeds ``fahp.validate.MAX_COORD`` (1e6 m), an obstacle
-        lies entirely outside the bounds (it could never matter: most likely
-        a unit or coordinate mistake), or the start or goal lies outside the
+        lies entirely outside the bounds (a circle's disc, a rect's or
+        polygon's bounding box: it could never matter, most likely a unit or
+        coordinate mistake), or the start or goal lies outside the
         bounds, inside an obstacle, or closer than ``robot.radius`` to an
         obstacle or wall. A start heading outside
         [-pi, pi) is wrapped.
@@ -1290,11 +1291,11 @@ class PathGuard:
         self._reach = -math.inf
 
     def check(self, xy) -> None:
-        """Verify one polyline (N, 2), as :func:`check_path` does."""
-        pts = np.asarray(xy, dtype=float)
-        if pts.ndim == 2 and pts.shape[1] == 2 and len(pts) and self._reach > 0:
+        """Verify one polyline (N, 2), N >= 1, as :func:`check_path` does; its errors, no return value."""
+        pts = validate.points(xy, "xy", allow_empty=True)
+        if len(pts) and self._reach > 0:
             d = np.hypot(pts[:, 0] - self._centre[0], pts[:, 1] - self._centre[1])
-            if d.max() <= self._reach:  # NaN compares False: checked below
+            if d.max() <= self._reach:
                 return
         m = check_path(self.world, pts, self.radius)
         self._centre = pts[-1].copy()

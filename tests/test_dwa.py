@@ -381,6 +381,22 @@ def test_pointmap_local_trees_answer_as_the_whole_map():
         assert np.array_equal(pm.distance(q, bound), want)
 
 
+def test_pointmap_distance_refuses_what_it_cannot_answer():
+    pm = PointMap((0, 0, 10, 10), 0.35)
+    pm.add(wall_points(5.0, 1.0, 9.0))
+    for bad in ([[np.nan, 5.0]], [[np.inf, 5.0]]):
+        with pytest.raises(ValueError, match="finite"):
+            pm.distance(bad, 0.4)
+    for bound in (np.nan, -1.0, -np.inf):
+        with pytest.raises(ValueError, match="bound must be >= 0"):
+            pm.distance([[5.1, 5.0]], bound)
+    # A refused query leaves the map answering as before.
+    assert pm.distance([[5.1, 5.0]], 0.4)[0] == pytest.approx(0.1)
+    assert pm.distance([[5.1, 5.0]])[0] == pytest.approx(0.1)
+    raw = PointMap.from_points(pm.points)  # the map without a grid answers alike
+    assert np.array_equal(raw.distance([[5.1, 5.0], [8.0, 8.0]], 0.4), pm.distance([[5.1, 5.0], [8.0, 8.0]], 0.4))
+
+
 def test_pointmap_rejects_points_outside_its_bounds():
     pm = PointMap((0, 0, 2, 2), 0.35)
     pm.add([[0.0, 0.0], [2.0, 2.0]])  # on the walls is fine

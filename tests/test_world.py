@@ -574,14 +574,17 @@ def test_check_path_point_robot_cannot_pass_through():
 
 
 @SLOW
-@given(random_world(), st.lists(st.tuples(st.floats(0, 10), st.floats(0, 10)), min_size=2, max_size=40),
-       st.floats(0.0, 0.6))
-def test_path_guard_accepts_exactly_what_check_path_accepts(world, pts, radius):
-    # A walk of short moves: each move goes through the guard and through check_path itself.
+@given(random_world(), st.tuples(st.floats(0.5, 9.5), st.floats(0.5, 9.5)),
+       st.lists(st.tuples(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3)), min_size=1, max_size=60),
+       st.sampled_from([0.0, 0.05, 0.3, 0.6]))
+def test_path_guard_accepts_exactly_what_check_path_accepts(world, start, steps, radius):
+    # A walk of short moves, as a simulation makes them: each goes through the guard and through
+    # check_path itself, and the guard must raise exactly when check_path does.
     guard = PathGuard(world, radius)
-    xy = np.array(pts)
-    for a, b in zip(xy[:-1], xy[1:]):
-        move = np.array([a, a + 0.2 * (b - a), b])
+    a = np.array(start)
+    for step in steps:
+        b = a + np.array(step)
+        move = np.array([a, 0.5 * (a + b), b])
         try:
             check_path(world, move, radius)
         except CollisionError:
@@ -589,6 +592,35 @@ def test_path_guard_accepts_exactly_what_check_path_accepts(world, pts, radius):
                 guard.check(move)
         else:
             guard.check(move)
+            a = b  # the walk goes on from where an accepted move ended
+
+
+def test_path_guard_certifies_most_short_moves_in_open_space(monkeypatch):
+    import fahp.world as world_mod
+
+    w = box_world([Rect(4, 4, 2, 2)])
+    calls = []
+    monkeypatch.setattr(world_mod, "check_path", lambda *a: calls.append(a) or check_path(*a))
+    guard = PathGuard(w, 0.3)
+    xs = np.linspace(1.0, 3.0, 41)  # 5 cm moves along y = 1.5, 1.2 m or more from everything
+    for x0, x1 in zip(xs[:-1], xs[1:]):
+        guard.check([[x0, 1.5], [x1, 1.5]])
+    assert 1 <= len(calls) <= 4  # 40 moves, a handful of exact checks
+
+
+def test_path_guard_points_and_errors():
+    w = box_world([Rect(4, 4, 2, 2)])
+    guard = PathGuard(w, 0.3)
+    guard.check([2.0, 2.0])  # a single point, as check_path takes it
+    guard.check([[2.0, 2.0]])
+    guard.check([2.1, 2.0])  # inside the ball round it
+    with pytest.raises(ValueError, match="at least one point"):
+        guard.check(np.zeros((0, 2)))
+    with pytest.raises(ValueError, match="xy"):
+        guard.check([[2.0, np.nan]])
+    with pytest.raises(CollisionError):
+        guard.check([[2.1, 2.0], [4.5, 4.5]])
+    guard.check([[2.1, 2.1], [2.2, 2.1]])  # a raised check leaves the guard usable
 
 
 def test_path_guard_certifies_moves_inside_its_ball(monkeypatch):
