@@ -430,21 +430,21 @@ def potential_map(ax, field, values, label: str, log: bool = True, floor: float 
 
 
 def boxplots(ax, data: dict, label: str, log: bool = False):
-    """Horizontal boxplots of ``{name: values}`` with the number of values printed per box.
+    """Horizontal boxplots of ``{name: values}``, each labelled with its number of values.
 
-    ``log=True`` uses a log axis (the distance ratio: most runs sit in
-    1–2, a few reach 10). Empty groups are shown as ``n = 0``.
+    A name that already says ``(n=...)`` (:func:`fahp.benchmark.ratio_groups`)
+    is used as it is; any other gets `` (n=<count>)``: the count sits in the
+    tick label, off the data. ``log=True`` uses a log axis (the distance
+    ratio: most runs sit in 1–2, a few reach 10). Empty groups are shown as
+    ``n=0``.
     """
     from matplotlib.ticker import FuncFormatter
 
     names = list(data)
     vals = [np.asarray(data[n], dtype=float) for n in names]
-    ax.boxplot([v if v.size else [np.nan] for v in vals], orientation="horizontal", tick_labels=names,
+    labels = [n if "(n=" in n else f"{n} (n={v.size})" for n, v in zip(names, vals)]
+    ax.boxplot([v if v.size else [np.nan] for v in vals], orientation="horizontal", tick_labels=labels,
                showfliers=True, flierprops={"markersize": 2})
-    for k, v in enumerate(vals, start=1):
-        ax.annotate(f"n={v.size}", (1.0, k), xycoords=("axes fraction", "data"), xytext=(-2, 0),
-                    textcoords="offset points", ha="right", va="center", fontsize=5.5, color="0.3",
-                    bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.8))
     if log:
         ax.set_xscale("log")
         ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))

@@ -71,10 +71,11 @@ def test_tfn_ticks_put_the_names_on_the_ticks():
     assert [t.get_text() for t in ax.get_xticklabels()] == ["$l$ = 3.5", "$m$ = 4", "$u$ = 4.5"]
 
 
-def test_boxplots_print_n_per_box():
+def test_boxplots_label_n_per_box_off_the_data():
     fig, ax = plt.subplots()
-    plots.boxplots(ax, {"a": [1.0, 1.1, 1.2], "b": []}, "ratio", log=True)
-    assert [t.get_text() for t in ax.texts] == ["n=3", "n=0"]
+    plots.boxplots(ax, {"a": [1.0, 1.1, 1.2], "b": [], "c (n=2)": [1.0, 2.0]}, "ratio", log=True)
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["a (n=3)", "b (n=0)", "c (n=2)"]
+    assert len(ax.texts) == 0  # nothing drawn over the boxes and whiskers
     assert ax.get_xscale() == "log"
 
 
