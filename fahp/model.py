@@ -19,6 +19,7 @@ argued in the notebook named beside it, where the alternatives are shown.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -37,6 +38,7 @@ D_GRID = tuple(np.round(np.arange(0.5, 1.51, 0.1), 1).tolist())
 D = 1.4
 
 
+@lru_cache(maxsize=64)  # asked every decision cycle, for the same robot
 def cost_epsilon(radius: float, sensor_range: float) -> tuple[float, float, float]:
     """Resolutions added to the costs of (O1, O2, O3) before Eq. 6 inverts them.
 

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -338,19 +337,6 @@ def _check_scan(ranges, lrf: LRF) -> np.ndarray:
     return r
 
 
-#: The cost resolutions of the rules other than "epsilon" (none).
-_NO_EPSILON = np.zeros(3)
-_NO_EPSILON.setflags(write=False)
-
-
-@lru_cache(maxsize=64)
-def _epsilon(radius: float, sensor_range: float) -> np.ndarray:
-    """:func:`fahp.model.cost_epsilon` as a read-only array, once per robot (the decision cycle's)."""
-    eps = np.array(model.cost_epsilon(radius, sensor_range))
-    eps.setflags(write=False)
-    return eps
-
-
 def _cycle(planner: Planner, pose, ranges, goal, sensor_range: float, radius: float, lrf: LRF, feasible,
            pairwise: bool = False):
     """The decision cycle proper, on checked inputs; everything O(beams), no Python loop over beams.
@@ -367,7 +353,7 @@ def _cycle(planner: Planner, pose, ranges, goal, sensor_range: float, radius: fl
     o = np.empty((3, alt.size))
     o[0], o[1] = objectives(pose, goal, lrf.relative_angles[alt], sensor_range, planner.rotation)
     o[2] = safety_margin(free, lrf.resolution, sensor_range, radius, planner.safety, beams=alt)
-    eps = _epsilon(radius, sensor_range) if planner.cost == "epsilon" else _NO_EPSILON
+    eps = model.cost_epsilon(radius, sensor_range) if planner.cost == "epsilon" else (0.0, 0.0, 0.0)
     if pairwise:  # the explicit gamma x gamma matrices of Eqs. 6-8, for reference and benchmarks
         w_alter = np.array([ahp.alternative_weights_pairwise(o[j], benefit=b, cost=planner.cost, epsilon=e)
                             for j, (b, e) in enumerate(zip(_BENEFIT, eps))])

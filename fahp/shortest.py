@@ -383,11 +383,7 @@ def shortest_path(world: World, radius: float | None = None) -> ShortestPath:
     5.0
     """
     r = world.robot.radius if radius is None else validate.positive(radius, "radius")
-    try:
-        hash(world)
-    except TypeError:  # a World holding something unhashable: not remembered
-        return _shortest_path(world, r)
-    return _remembered(world, r)
+    return _remembered(world, r)  # a World is frozen and hashable (its fields are stored as tuples)
 
 
 @lru_cache(maxsize=1024)

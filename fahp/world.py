@@ -333,14 +333,17 @@ def _readonly(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def _shape_box(ob) -> tuple[tuple[float, float], tuple[float, float]]:
-    """``((xmin, ymin), (xmax, ymax))`` of one obstacle [m]."""
+def _outside(ob, bounds) -> bool:
+    """Whether obstacle ``ob`` lies entirely outside ``bounds``: a circle's disc exactly, a rect or polygon by its box."""
+    xmin, ymin, xmax, ymax = bounds
+    if isinstance(ob, Circle):  # the centre's distance to the bounds rectangle
+        return math.hypot(max(xmin - ob.x, 0.0, ob.x - xmax), max(ymin - ob.y, 0.0, ob.y - ymax)) > ob.radius
     if isinstance(ob, Rect):
-        return (ob.x, ob.y), (ob.x + ob.width, ob.y + ob.height)
-    if isinstance(ob, Circle):
-        return (ob.x - ob.radius, ob.y - ob.radius), (ob.x + ob.radius, ob.y + ob.radius)
-    xs, ys = zip(*ob.vertices)
-    return (min(xs), min(ys)), (max(xs), max(ys))
+        lo, hi = (ob.x, ob.y), (ob.x + ob.width, ob.y + ob.height)
+    else:
+        xs, ys = zip(*ob.vertices)
+        lo, hi = (min(xs), min(ys)), (max(xs), max(ys))
+    return lo[0] > xmax or lo[1] > ymax or hi[0] < xmin or hi[1] < ymin
 
 
 @dataclass(frozen=True)
@@ -422,13 +425,7 @@ class World:
                 raise ValueError(f"obstacle {i}: expected Rect, Circle or Polygon, got {type(ob).__name__}")
         object.__setattr__(self, "obstacles", obstacles)
         for i, ob in enumerate(obstacles):
-            lo, hi = _shape_box(ob)
-            if isinstance(ob, Circle):  # exact for a circle: its centre's distance to the bounds rectangle
-                gap = math.hypot(max(bounds[0] - ob.x, 0.0, ob.x - bounds[2]), max(bounds[1] - ob.y, 0.0, ob.y - bounds[3]))
-                outside = gap > ob.radius
-            else:
-                outside = lo[0] > bounds[2] or lo[1] > bounds[3] or hi[0] < bounds[0] or hi[1] < bounds[1]
-            if outside:
+            if _outside(ob, bounds):
                 # Outside the walls it could never matter: most likely a unit or coordinate mistake.
                 raise ValueError(
                     f"obstacle {i} ({ob.type_name}) lies entirely outside the bounds "
