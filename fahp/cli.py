@@ -103,7 +103,7 @@ def _cmd_weights(args) -> int:
     if args.d is None:
         w, label = fuzzy.objective_weights(rm, "ahp", validate=False), "AHP (Eqs. 2-3)"
     else:
-        w = fuzzy.objective_weights(rm, {"extent": "fahp", "buckley": "buckley"}[method], args.d, validate=False)
+        w = fuzzy.fuzzy_weights(rm, args.d, method)
         label = f"FAHP {method} (d = {args.d:g})"
     print(f"{label} weights: " + " ".join(f"{x:.4f}" for x in w))
     flag = "consistent" if c.consistent else "INCONSISTENT (CR >= 0.1)"

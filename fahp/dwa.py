@@ -339,6 +339,7 @@ class PointMap:
         self._inner_off = np.column_stack([oi[r < self.clearance - slack], oj[r < self.clearance - slack]])
         self._outer_flat = self._outer_off[:, 0] * self.shape[1] + self._outer_off[:, 1]
         self._inner_flat = self._inner_off[:, 0] * self.shape[1] + self._inner_off[:, 1]
+        self._stamp_reach = int(np.abs(self._outer_off).max())  # cells a stamp reaches from its centre
         self._keys: set[int] = set()
         self._points = np.zeros((0, 2))
         self._tree: cKDTree | None = None
@@ -376,7 +377,7 @@ class PointMap:
         self._has_point.ravel()[flat] = True
         ij = np.column_stack(np.divmod(flat, self.shape[1]))
         state = self._state
-        reach = int(np.abs(self._outer_off).max())
+        reach = self._stamp_reach
         if ij.min() >= reach and (ij.max(axis=0) < np.array(self.shape) - reach).all():
             # Every stamp lies inside the grid: offset the flat indices directly.
             for value, off in ((1, self._outer_flat), (2, self._inner_flat)):
@@ -770,8 +771,8 @@ class DWATrace(NavigationResult):
 
     @property
     def time(self) -> float:
-        """Simulated duration of the run [s]."""
-        return self.v.size * self.dt
+        """Simulated duration of the run [s] (:attr:`duration`: ``t`` is ``dt`` times the step)."""
+        return self.duration
 
 
 def _executed_arc(pose: np.ndarray, v: float, w: float, dt: float) -> np.ndarray:

@@ -576,13 +576,12 @@ def summary(fig, w, runs: dict, ours, paper, placements=None):
         ax.margins(x=0.2)
         axes[col] = ax
     axes["distance_m"].set_title("Table 8: paper (grey) against ours (coloured)")
-    four = {m: r for m, r in runs.items()}
     ax = fig.add_subplot(gs[:, 1])
     world(ax, w, route=False)
-    compare_paths(ax, four, lw=0.9)
+    compare_paths(ax, runs, lw=0.9)
     ax.set_title("the runs in the factory")
     axz = fig.add_subplot(gs[:, 2])
-    zoom(axz, ax, w, four)
+    zoom(axz, ax, w, runs)
     axz.set_title("zoom where they differ")
     axz.set_ylabel("")
     fig.legend(handles=ax.get_legend_handles_labels()[0] + world_key(("station", "person", "box")),

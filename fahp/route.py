@@ -40,6 +40,7 @@ __all__ = [
     "ROUTE_MARGIN",
     "TOUCH_TOL",
     "split_obstacles",
+    "hit_points",
     "known_world",
     "plan_route",
     "Route",
@@ -169,20 +170,26 @@ def _surface_distance(ob, pts: np.ndarray) -> np.ndarray:
     return point_segment_distance(pts[:, None, :], e[None, :, 0], (e[:, 1] - e[:, 0])[None]).min(axis=1)
 
 
-def seen_obstacles(world: World, pose, ranges, lrf: LRF, candidates) -> set[int]:
+def hit_points(world: World, pose, ranges, lrf: LRF) -> np.ndarray:
+    """The world-frame ends (M, 2) [m] of the beams shorter than the sensing range."""
+    r_s = world.robot.sensor_range
+    hit = ranges < r_s * (1.0 - 1e-12)
+    c, s = lrf.directions(pose[2])
+    return np.column_stack((pose[0] + ranges[hit] * c[hit], pose[1] + ranges[hit] * s[hit]))
+
+
+def seen_obstacles(world: World, pose, ranges, lrf: LRF, candidates, points=None) -> set[int]:
     """The obstacles among ``candidates`` (indices) whose surface a scan hit point touches.
 
-    A hit point is the end of a beam shorter than the sensing range; an
+    A hit point is the end of a beam shorter than the sensing range
+    (:func:`hit_points`, or ``points`` if the caller has them already); an
     obstacle is seen if some hit point lies within :data:`TOUCH_TOL` of its
     outline. Only the obstacle the LRF actually hit counts, never one hidden
     behind it.
     """
-    r_s = world.robot.sensor_range
-    hit = ranges < r_s * (1.0 - 1e-12)
-    if not hit.any() or not candidates:
+    pts = hit_points(world, pose, ranges, lrf) if points is None else points
+    if not len(pts) or not candidates:
         return set()
-    c, s = lrf.directions(pose[2])
-    pts = np.column_stack((pose[0] + ranges[hit] * c[hit], pose[1] + ranges[hit] * s[hit]))
     lo, hi = pts.min(axis=0) - TOUCH_TOL, pts.max(axis=0) + TOUCH_TOL
     out = set()
     for i in candidates:
@@ -232,9 +239,13 @@ class RouteFollower:
         path = plan_route(world, self.known)
         self.route = None if path is None else Route(path)
 
-    def update(self, pose, ranges, lrf: LRF) -> np.ndarray:
-        """Record what the scan saw, re-plan if the route ahead is blocked, and return the carrot."""
-        self.seen |= seen_obstacles(self.world, pose, ranges, lrf, [i for i in self.unknown if i not in self.seen])
+    def update(self, pose, ranges, lrf: LRF, points=None) -> np.ndarray:
+        """Record what the scan saw, re-plan if the route ahead is blocked, and return the carrot.
+
+        ``points``: the scan's :func:`hit_points`, if the caller has them already.
+        """
+        self.seen |= seen_obstacles(self.world, pose, ranges, lrf, [i for i in self.unknown if i not in self.seen],
+                                    points)
         r_s = self.world.robot.sensor_range
         self.s = self.route.project(pose[:2], self.s, self.s + 2 * r_s)
         carrot = self.route.carrot(self.s, self.lookahead)
@@ -338,10 +349,8 @@ def navigate_dwa_route(world: World, dwa: DWA = DWA(), lrf: LRF = LRF(),
 
     def sense(pose):
         ranges = scan(world, pose, lrf, r_s)
-        hit = ranges < r_s * (1.0 - 1e-12)
-        c, s = lrf.directions(pose[2])
-        points = np.column_stack((pose[0] + ranges[hit] * c[hit], pose[1] + ranges[hit] * s[hit]))
-        return points, follower.update(pose, ranges, lrf)
+        points = hit_points(world, pose, ranges, lrf)
+        return points, follower.update(pose, ranges, lrf, points)
 
     replans = [0]
 
