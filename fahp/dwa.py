@@ -25,11 +25,11 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
-from scipy.ndimage import convolve
-from scipy.spatial import cKDTree
 
+from .compiled import jit
 from .geometry import wrap_angle
 from .lrf import LRF, scan
+from .pointmap import PointMap
 from .result import NavigationResult
 from . import validate
 from .unicycle import UnicycleLimits
@@ -54,6 +54,24 @@ __all__ = [
 _CHECK_SUBSTEPS = 4
 #: The 3x3 binomial kernel of sigma.
 _KERNEL = np.outer([1.0, 2.0, 1.0], [1.0, 2.0, 1.0]) / 16.0
+
+
+@jit
+def _smooth(g, kernel, out):
+    """sigma: ``scipy.ndimage.convolve(g, kernel, mode="nearest")`` of a symmetric 3x3 kernel, bit for bit.
+
+    Each output is ndimage's sum, from 0, of the nine products in row-major
+    order, the grid's edge values repeated beyond it.
+    """
+    n_i, n_j = g.shape
+    for i in range(n_i):
+        for j in range(n_j):
+            acc = 0.0
+            for a in range(3):
+                ii = min(max(i + a - 1, 0), n_i - 1)
+                for b in range(3):
+                    acc += g[ii, min(max(j + b - 1, 0), n_j - 1)] * kernel[a, b]
+            out[i, j] = acc
 
 
 @dataclass(frozen=True)
@@ -284,251 +302,6 @@ def scan_points(world: World, pose, lrf: LRF = LRF()) -> np.ndarray:
     return np.column_stack([pose[0] + r * np.cos(ang), pose[1] + r * np.sin(ang)])
 
 
-class PointMap:
-    """The LRF hit points sensed so far, with a conservative grid for fast clearance tests.
-
-    Points are kept one per 1 cm cell (the first seen) and never forgotten
-    (the world is static). Clearance queries are *exact* with respect to the
-    kept points; the grid only accelerates them. Every 2 cm grid cell is
-    classified against the cells holding points: a sample in a cell whose
-    centre is at least ``clearance + cell*sqrt(2)`` from every point cell's
-    centre is surely free, one within ``clearance - cell*sqrt(2)`` of some
-    point cell's centre is surely blocked, and only samples in between (a
-    ring about 6 cm wide around the obstacles) are measured with a k-d tree.
-
-    Parameters
-    ----------
-    bounds : (xmin, ymin, xmax, ymax)
-        Extent of the world [m]; the grid covers it with a margin.
-    clearance : float
-        The clearance ``radius + margin`` [m] the grid is built for.
-    cell : float
-        Grid cell [m]. Default 0.02 (two byte grids: 13 MB for the 30 m x 84 m factory);
-        coarser in a world that would need more than :attr:`MAX_CELLS` cells.
-
-    Raises
-    ------
-    ValueError
-        From :meth:`add`, for points outside ``bounds``.
-    """
-
-    #: De-duplication cell [m] of the kept points.
-    KEEP_CELL = 0.01
-
-    #: Largest grid (cells); a larger world gets a proportionally coarser
-    #: cell, which changes no answer (the grid only sorts out the exact queries).
-    MAX_CELLS = 20_000_000
-
-    def __init__(self, bounds, clearance: float, cell: float = 0.02):
-        xmin, ymin, xmax, ymax = (float(b) for b in bounds)
-        self.clearance = float(clearance)
-        area = (xmax - xmin + 2 * self.clearance + 4 * cell) * (ymax - ymin + 2 * self.clearance + 4 * cell)
-        self.cell = max(float(cell), 1.01 * math.sqrt(area / self.MAX_CELLS))
-        pad = self.clearance + 2.0 * self.cell
-        self.origin = np.array([xmin - pad, ymin - pad])
-        self.shape = (int(math.ceil((xmax - xmin + 2 * pad) / self.cell)) + 1,
-                      int(math.ceil((ymax - ymin + 2 * pad) / self.cell)) + 1)
-        self._has_point = np.zeros(self.shape, dtype=bool)
-        # Per cell: 0 surely free, 1 undecided (ring), 2 surely blocked.
-        self._state = np.zeros(self.shape, dtype=np.uint8)
-        slack = self.cell * math.sqrt(2.0)
-        n = int(math.ceil((self.clearance + slack) / self.cell))
-        oi, oj = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1), indexing="ij")
-        r = self.cell * np.hypot(oi, oj)
-        self._outer_off = np.column_stack([oi[r < self.clearance + slack], oj[r < self.clearance + slack]])
-        self._inner_off = np.column_stack([oi[r < self.clearance - slack], oj[r < self.clearance - slack]])
-        self._outer_flat = self._outer_off[:, 0] * self.shape[1] + self._outer_off[:, 1]
-        self._inner_flat = self._inner_off[:, 0] * self.shape[1] + self._inner_off[:, 1]
-        self._stamp_reach = int(np.abs(self._outer_off).max())  # cells a stamp reaches from its centre
-        self._keys: set[int] = set()
-        self._points = np.zeros((0, 2))
-        self._tree: cKDTree | None = None
-        self._local: tuple | None = None  # (points then, box lo, box hi, tree) of :meth:`distance`
-
-    @property
-    def points(self) -> np.ndarray:
-        """The kept points, shape (M, 2) [m] (a read-only view: the map's trees are built from them)."""
-        view = self._points.view()
-        view.setflags(write=False)
-        return view
-
-    def add(self, points) -> None:
-        """Remember new hit points (world frame, shape (M, 2))."""
-        pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        if len(pts) == 0:
-            return
-        u = (pts - self.origin) / self.cell
-        if not (np.all(np.isfinite(u)) and u.min() >= 1 and np.all(u.max(axis=0) < np.array(self.shape) - 1)):
-            raise ValueError("points must be finite and lie within the map's bounds")
-        cells = np.floor(pts / self.KEEP_CELL).astype(np.int64)
-        key = cells[:, 0] * 4_294_967_296 + cells[:, 1]
-        key, first = np.unique(key, return_index=True)
-        fresh = np.fromiter((k not in self._keys for k in key.tolist()), bool, key.size)
-        if not fresh.any():
-            return
-        self._keys.update(key[fresh].tolist())
-        new = pts[np.sort(first[fresh])]
-        self._points = np.concatenate([self._points, new])
-        ij = np.floor((new - self.origin) / self.cell).astype(np.int64)
-        flat = np.unique(ij[:, 0] * self.shape[1] + ij[:, 1])
-        flat = flat[~self._has_point.ravel()[flat]]
-        if flat.size == 0:
-            return
-        self._has_point.ravel()[flat] = True
-        ij = np.column_stack(np.divmod(flat, self.shape[1]))
-        state = self._state
-        reach = self._stamp_reach
-        if ij.min() >= reach and (ij.max(axis=0) < np.array(self.shape) - reach).all():
-            # Every stamp lies inside the grid: offset the flat indices directly.
-            for value, off in ((1, self._outer_flat), (2, self._inner_flat)):
-                s = (flat[:, None] + off[None]).ravel()
-                state.ravel()[s] = np.maximum(state.ravel()[s], value)
-            return
-        for value, off in ((1, self._outer_off), (2, self._inner_off)):
-            s = (ij[:, None, :] + off[None]).reshape(-1, 2)
-            s = s[(s[:, 0] >= 0) & (s[:, 0] < self.shape[0]) & (s[:, 1] >= 0) & (s[:, 1] < self.shape[1])]
-            s = s[:, 0] * self.shape[1] + s[:, 1]
-            state.ravel()[s] = np.maximum(state.ravel()[s], value)
-
-    #: Padding [m] of a local k-d tree's box beyond the query box it is built for.
-    LOCAL_PAD = 0.5
-
-    def distance(self, xy, bound: float = np.inf) -> np.ndarray:
-        """Exact distance from each position (N, 2) to the nearest kept point.
-
-        Distances >= ``bound`` are reported as inf (as are all if there is no point).
-        A finite ``bound`` is answered by a k-d tree of only the points within
-        the query box grown by ``bound + LOCAL_PAD``, kept until a point is
-        added or a query leaves the box: every point that can be within
-        ``bound`` of a query is in it, and the tree computes each distance as
-        a tree of all points would, so the answer is the whole map's bit for
-        bit. An unbounded query (``bound = inf``) goes to a tree of all points
-        only for the positions with no point within ``LOCAL_PAD``.
-
-        Raises
-        ------
-        ValueError
-            If a position is not finite or ``bound`` is not >= 0 (inf allowed).
-        """
-        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        if not bound >= 0:
-            raise ValueError(f"bound must be >= 0 (inf for none), got {bound!r}")
-        if len(self._points) == 0 or len(xy) == 0:
-            return np.full(len(xy), np.inf)
-        if bound == math.inf:
-            d = self.distance(xy, self.LOCAL_PAD)
-            far = ~np.isfinite(d)
-            if far.any():
-                if self._tree is None or self._tree.n != len(self._points):
-                    self._tree = cKDTree(self._points)
-                d[far] = self._tree.query(xy[far])[0]
-            return d
-        p = self._points
-        lo, hi = xy.min(axis=0) - bound, xy.max(axis=0) + bound
-        if not (np.isfinite(lo).all() and np.isfinite(hi).all()):  # NaN propagates through min and max
-            raise ValueError("positions must be finite")
-        local = self._local
-        if local is None or local[0] != len(p) or (lo < local[1]).any() or (hi > local[2]).any():
-            box_lo, box_hi = lo - self.LOCAL_PAD, hi + self.LOCAL_PAD
-            inside = p[(p[:, 0] >= box_lo[0]) & (p[:, 0] <= box_hi[0]) & (p[:, 1] >= box_lo[1]) & (p[:, 1] <= box_hi[1])]
-            local = self._local = (len(p), box_lo, box_hi, cKDTree(inside) if len(inside) else None)
-        if local[3] is None:
-            return np.full(len(xy), np.inf)
-        return local[3].query(xy, distance_upper_bound=bound)[0]
-
-    def classify(self, xy, required: float) -> np.ndarray:
-        """Grid verdict per position (N, 2): 0 surely free, 1 undecided, 2 surely blocked.
-
-        "Blocked" means closer than ``required`` to a kept point. Without a
-        grid for this clearance (``required != clearance``) everything is undecided.
-        """
-        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        return self._classify_xy(xy[:, 0], xy[:, 1], required)
-
-    def _classify_xy(self, x: np.ndarray, y: np.ndarray, required: float) -> np.ndarray:
-        """:meth:`classify` of positions given as coordinate arrays of one shape (the result's)."""
-        if len(self._points) == 0:
-            return np.zeros(x.shape, dtype=np.uint8)
-        if required != self.clearance or self._state is None:
-            return np.ones(x.shape, dtype=np.uint8)
-        ux = (x - self.origin[0]) / self.cell
-        uy = (y - self.origin[1]) / self.cell
-        flat = ux.astype(np.int64) * self.shape[1] + uy.astype(np.int64)
-        state = self._state.ravel().take(flat, mode="clip")
-        if ux.min() >= 0 and ux.max() < self.shape[0] - 1 and uy.min() >= 0 and uy.max() < self.shape[1] - 1:
-            return state
-        inside = (ux >= 0) & (ux < self.shape[0] - 1) & (uy >= 0) & (uy < self.shape[1] - 1)
-        return np.where(inside, state, np.uint8(1))
-
-    def blocked(self, xy, required: float) -> np.ndarray:
-        """Whether each position (N, 2) is closer than ``required`` to a kept point (exact)."""
-        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        state = self.classify(xy, required)
-        out = state == 2
-        ring = state == 1
-        if ring.any():
-            out[ring] = self.distance(xy[ring], required) < required
-        return out
-
-    @classmethod
-    def from_points(cls, points) -> "PointMap":
-        """A map of the given points without a grid (every query exact)."""
-        pm = cls.__new__(cls)
-        pm.clearance, pm.cell, pm._state, pm._tree, pm._local = np.nan, np.nan, None, None, None
-        pm._points = np.asarray(points, dtype=float).reshape(-1, 2)
-        return pm
-
-
-#: Above this many undecided samples, :func:`_first_hits` works through the
-#: trajectories a few samples at a time.
-_ONE_SHOT = 256
-
-
-def _first_hits(pmap: PointMap, x: np.ndarray, y: np.ndarray, state: np.ndarray, required: float) -> np.ndarray:
-    """Blocked samples of K trajectories, exact up to each trajectory's first blocked sample.
-
-    Parameters
-    ----------
-    pmap : PointMap
-    x, y : ndarray (K, n)
-        Sample coordinates in time order (entries with state 0 are not read).
-    state : ndarray of uint8 (K, n)
-        Grid verdicts (0 free, 1 undecided, 2 blocked); 0 also for samples not asked about.
-    required : float
-        Clearance [m].
-
-    Returns
-    -------
-    ndarray of bool (K, n)
-        The first True of each row is the first blocked sample, and a row
-        has a True iff some sample is blocked; later entries may be missing.
-    """
-    hit = state == 2
-    k_n, n = state.shape
-    cols = np.arange(n)
-    first_sure = np.where(hit.any(axis=1), np.argmax(hit, axis=1), n)
-    need = (state == 1) & (cols[None, :] < first_sure[:, None])
-    total = int(need.sum())
-    if total == 0:
-        return hit
-    if total <= _ONE_SHOT:
-        hit[need] = pmap.distance(np.column_stack((x[need], y[need])), required) < required
-        return hit
-    active = np.ones(k_n, dtype=bool)
-    # Chunks of doubling length along the trajectories.
-    edges = [0, 1, 2, 4, 8, 16, 32, 64, 128]
-    edges = [e for e in edges if e < n] + [n]
-    for c0, c1 in zip(edges[:-1], edges[1:]):
-        sub = need[:, c0:c1] & active[:, None]
-        if sub.any():
-            block = hit[:, c0:c1]
-            block[sub] = pmap.distance(np.column_stack((x[:, c0:c1][sub], y[:, c0:c1][sub])), required) < required
-        active &= ~hit[:, :c1].any(axis=1)
-        if not active.any():
-            break
-    return hit
-
-
 class _Geometry(NamedTuple):
     """What a decision needs that depends on the current velocity only (see :func:`_window_geometry`)."""
 
@@ -556,9 +329,8 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
     """
     lim, dt = dwa.limits, dwa.dt
     vs, ws = window_samples(dwa, v0, w0)
-    V, W = np.meshgrid(vs, ws, indexing="ij")
-    vf, wf = V.ravel(), W.ravel()
     nv = vs.size
+    vf, wf = np.repeat(vs, ws.size), np.tile(ws, nv)  # the grid (vs[k // nw], ws[k % nw]), flattened
     n_h = dwa.horizon_steps
     t = np.arange(n_h + 1) * dt
     # Sample k of the grid is (vs[k // nw], ws[k % nw]): what depends on omega alone is computed
@@ -673,34 +445,20 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     required = radius + dwa.margin
     pmap = points if isinstance(points, PointMap) else PointMap.from_points(points)
     # The robot's own clearance: a lower bound d0 (exact if cheap to know).
-    pose_state = pmap.classify(pose[None, :2], required)[0]
-    d0 = required if pose_state == 0 else float(pmap.distance(pose[None, :2])[0])
+    d0 = required if pmap.verdict(pose[0], pose[1], required) == 0 else float(pmap.distance(pose[None, :2])[0])
     if d0 < required:
         # A newly seen point is already within the margin: demand only that
         # the robot gets no closer to the points than it is now.
         required = d0
-    # Grid verdicts, and the distance function's 1-Lipschitz bound from the
-    # robot's position (settles every sample of a turn on the spot).
-    states = []
-    for x, y, ask in ((x_h, y_h, geo.ask), (x_b, y_b, None)):
-        state = pmap._classify_xy(x, y, required)
-        if ask is not None:
-            state[~ask] = 0
-        open_ = np.flatnonzero(state)
-        if open_.size:
-            dx, dy = x.ravel()[open_] - pose[0], y.ravel()[open_] - pose[1]
-            state.ravel()[open_[dx**2 + dy**2 <= (d0 - required) ** 2]] = 0
-        states.append(state)
-    # Exact distances only for undecided samples that can still matter: those
-    # before a trajectory's first blocked sample.
-    hit_held = _first_hits(pmap, x_h, y_h, states[0], required)
-    hit_brake = _first_hits(pmap, x_b, y_b, states[1], required)
-
-    any_hit = hit_held.any(axis=1)
-    first = np.argmax(hit_held, axis=1)  # column j is sample j + 1
+    # The first blocked sample of each trajectory (exact; the grid settles most samples), with the
+    # distance function's 1-Lipschitz bound from the robot's position settling every sample of a
+    # turn on the spot.
+    n_h = x_h.shape[1]
+    first = pmap.first_blocked(x_h, y_h, required, ask=geo.ask, centre=pose[:2], free=d0 - required)
+    any_hit = first < n_h  # column j is sample j + 1
     # Arc length of the last free sample before the first blocked one.
     dist = np.where(any_hit, vf * dt * first, np.inf)
-    brake_free = ~hit_brake.any(axis=1)
+    brake_free = pmap.first_blocked(x_b, y_b, required, centre=pose[:2], free=d0 - required) == x_b.shape[1]
     # Eq. 5 of Fox et al. is a continuous approximation of "can stop"; on the
     # maximal-deceleration row (vs[0]) the braking manoeuvre is exactly what
     # the robot will do, so there it alone decides (otherwise the
@@ -724,7 +482,9 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
                 g += weight * term / top
         g = np.where(admissible, g, 0.0)
         if dwa.smoothing:
-            g = convolve(g.reshape(nv, nw), _KERNEL, mode="nearest").ravel()
+            smooth = np.empty((nv, nw))
+            _smooth(g.reshape(nv, nw), _KERNEL, smooth)
+            g = smooth.ravel()
         score = np.where(admissible, g, -np.inf)
         best = int(np.argmax(score))
         choice = (best // nw, best % nw)

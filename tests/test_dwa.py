@@ -348,63 +348,6 @@ def test_window_point_inside_the_margin_relaxes_to_current_clearance():
     assert win.admissible[:, win.omega == 0.0].all()
 
 
-def test_pointmap_is_exact():
-    rng = np.random.default_rng(5)
-    pm = PointMap((0, 0, 6, 6), 0.35)
-    pts = np.concatenate([wall_points(3.0, 1.0, 5.0), rng.uniform(0, 6, (300, 2))])
-    pm.add(pts[:200])
-    pm.add(pts[150:])  # overlapping batches
-    q = rng.uniform(-0.5, 6.5, (5000, 2))
-    ref = brute_distance(pm.points, q)
-    for required in (0.35, 0.2):
-        assert np.array_equal(pm.blocked(q, required), ref < required)
-    assert np.allclose(pm.distance(q), ref)
-    # One point per 1 cm cell is kept; every input point is within a cell diagonal of one.
-    assert brute_distance(pm.points, pts).max() <= 0.01 * math.sqrt(2) + 1e-12
-    assert len(pm.points) <= len(pts)
-
-
-def test_pointmap_local_trees_answer_as_the_whole_map():
-    # Bounded queries use a k-d tree of the points near the queries, kept between queries; the answers
-    # are those of a tree of all points, bit for bit, wherever the queries move and whenever points come.
-    from scipy.spatial import cKDTree
-
-    rng = np.random.default_rng(8)
-    pm = PointMap((0, 0, 20, 20), 0.35)
-    for step in range(30):
-        if step % 3 == 0:
-            pm.add(rng.uniform(0, 20, (40, 2)))
-        centre = rng.uniform(0, 20, 2)
-        q = centre + rng.uniform(-1.5, 1.5, (200, 2))
-        bound = float(rng.choice([0.35, 0.8, 2.5, np.inf]))
-        want, _ = cKDTree(pm.points).query(q, distance_upper_bound=bound)
-        assert np.array_equal(pm.distance(q, bound), want)
-
-
-def test_pointmap_distance_refuses_what_it_cannot_answer():
-    pm = PointMap((0, 0, 10, 10), 0.35)
-    pm.add(wall_points(5.0, 1.0, 9.0))
-    for bad in ([[np.nan, 5.0]], [[np.inf, 5.0]]):
-        with pytest.raises(ValueError, match="finite"):
-            pm.distance(bad, 0.4)
-    for bound in (np.nan, -1.0, -np.inf):
-        with pytest.raises(ValueError, match="bound must be >= 0"):
-            pm.distance([[5.1, 5.0]], bound)
-    # A refused query leaves the map answering as before.
-    assert pm.distance([[5.1, 5.0]], 0.4)[0] == pytest.approx(0.1)
-    assert pm.distance([[5.1, 5.0]])[0] == pytest.approx(0.1)
-    raw = PointMap.from_points(pm.points)  # the map without a grid answers alike
-    assert np.array_equal(raw.distance([[5.1, 5.0], [8.0, 8.0]], 0.4), pm.distance([[5.1, 5.0], [8.0, 8.0]], 0.4))
-
-
-def test_pointmap_rejects_points_outside_its_bounds():
-    pm = PointMap((0, 0, 2, 2), 0.35)
-    pm.add([[0.0, 0.0], [2.0, 2.0]])  # on the walls is fine
-    for bad in ([[3.0, 1.0]], [[1.0, -1.0]], [[np.nan, 1.0]]):
-        with pytest.raises(ValueError, match="within the map's bounds"):
-            pm.add(bad)
-
-
 def test_pointmap_and_raw_points_decide_alike():
     rng = np.random.default_rng(11)
     pts = np.concatenate([wall_points(1.0, -1.0, 1.0), rng.uniform(-2, 2, (60, 2))])

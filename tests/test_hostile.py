@@ -227,6 +227,7 @@ def test_apf_on_5000_circles_in_200_m_is_bounded():
 def test_dwa_map_coarsens_instead_of_allocating_petabytes():
     m = PointMap((-1e6, -1e6, 1e6, 1e6), 0.35)
     assert m.shape[0] * m.shape[1] <= PointMap.MAX_CELLS * 1.001
+    assert m._head.size <= PointMap.MAX_BUCKETS * 1.001  # the buckets of the exact queries coarsen too
     m.add([[0.0, 0.0], [5.0, 5.0]])
     np.testing.assert_allclose(m.distance(np.array([[3.0, 4.0]])), [1.0 * math.hypot(2, 1)], rtol=1e-12)
     assert PointMap((0, 0, 30, 84), 0.35).cell == 0.02  # the factory keeps its 2 cm grid

@@ -1,0 +1,18 @@
+"""The package's one way of compiling a loop: :data:`jit`.
+
+numba's ``njit(cache=True, nogil=True)`` *without* ``fastmath``: no
+reassociation and no fused multiply-add, so every floating-point operation is
+the one written, in the order written, and a compiled loop gives the bits of
+the numpy (or scipy) expression it replaces. Compiled code is cached next to
+the module (``__pycache__``), so a process after the first loads it in
+milliseconds. Used by :mod:`fahp.pointmap` and :mod:`fahp.dwa`.
+"""
+
+from __future__ import annotations
+
+import numba
+
+__all__ = ["jit"]
+
+#: Decorator of the compiled loops (see the module docstring).
+jit = numba.njit(cache=True, nogil=True)

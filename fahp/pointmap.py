@@ -1,0 +1,410 @@
+"""The DWA's memory of LRF hit points, and its exact clearance tests.
+
+:class:`PointMap` keeps every point the LRF has hit (one per 1 cm cell; the
+world is static) and answers two questions about them exactly: the distance
+from a position to the nearest point within a bound (:meth:`PointMap.distance`)
+and, for a batch of predicted trajectories, the first sample of each that
+comes closer than a clearance (:meth:`PointMap.first_blocked`). A 2 cm grid
+settles most samples without a distance; the rest are measured against the
+points of the 0.2 m buckets round them, in compiled loops
+(:data:`fahp.compiled.jit`). A distance is ``sqrt(dx*dx + dy*dy)`` to the
+nearest point, reported when its square is below ``bound**2``: the numbers
+:class:`scipy.spatial.cKDTree` reports, bit for bit (``tests/test_pointmap.py``
+compares the two).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .compiled import jit as _jit
+
+__all__ = ["PointMap"]
+
+
+@_jit
+def _link(head, nxt, pts, start, stop, x0, y0, size):
+    """Push points ``start:stop`` onto the linked lists of their buckets."""
+    nbx, nby = head.shape
+    for k in range(start, stop):
+        i = min(max(int((pts[k, 0] - x0) / size), 0), nbx - 1)
+        j = min(max(int((pts[k, 1] - y0) / size), 0), nby - 1)
+        nxt[k] = head[i, j]
+        head[i, j] = k
+
+
+@_jit
+def _span(lo, hi, origin, size, n):
+    """Bucket indices ``i0..i1`` covering ``[lo, hi]`` (i1 < i0 if none)."""
+    a = (lo - origin) / size
+    b = (hi - origin) / size
+    if b < 0.0 or a >= n:
+        return 0, -1
+    i0 = int(a) if a > 0.0 else 0
+    i1 = int(b) if b < n - 1 else n - 1
+    return i0, i1
+
+
+@_jit
+def _nearest2(x, y, reach, bound2, stop, pts, head, nxt, x0, y0, size):
+    """Smallest squared distance below ``bound2`` from (x, y) to a kept point (inf if none).
+
+    Only buckets meeting the square of half-side ``reach`` round (x, y) are
+    read. Returns early at a point closer than ``stop`` (squared distance
+    below ``stop**2`` and its root below ``stop``); ``stop = 0`` never does.
+    """
+    nbx, nby = head.shape
+    i0, i1 = _span(x - reach, x + reach, x0, size, nbx)
+    j0, j1 = _span(y - reach, y + reach, y0, size, nby)
+    best = math.inf
+    stop2 = stop * stop
+    for i in range(i0, i1 + 1):
+        for j in range(j0, j1 + 1):
+            k = head[i, j]
+            while k >= 0:
+                dx = x - pts[k, 0]
+                dy = y - pts[k, 1]
+                d2 = dx * dx + dy * dy
+                if d2 < best and d2 < bound2:
+                    best = d2
+                    if d2 < stop2 and math.sqrt(d2) < stop:
+                        return best
+                k = nxt[k]
+    return best
+
+
+@_jit
+def _distances(q, bound, pts, head, nxt, x0, y0, size, out):
+    """``out[i]``: distance from q[i] to the nearest kept point if its square is below ``bound**2``, else inf."""
+    reach = bound * (1.0 + 1e-9) + 1e-12
+    bound2 = bound * bound
+    for i in range(q.shape[0]):
+        d2 = _nearest2(q[i, 0], q[i, 1], reach, bound2, 0.0, pts, head, nxt, x0, y0, size)
+        out[i] = math.sqrt(d2) if d2 < bound2 else math.inf
+
+
+@_jit
+def _verdict(x, y, state, grid, gx0, gy0, cell):
+    """The grid's verdict on (x, y): 0 surely free, 1 undecided, 2 surely blocked (1 off the grid or without one)."""
+    if not grid:
+        return 1
+    ux = (x - gx0) / cell
+    uy = (y - gy0) / cell
+    if ux >= 0 and ux < state.shape[0] - 1 and uy >= 0 and uy < state.shape[1] - 1:
+        return state[int(ux), int(uy)]
+    return 1
+
+
+@_jit
+def _classify(xy, state, grid, gx0, gy0, cell, out):
+    """``out[i]``: :func:`_verdict` of position i."""
+    for i in range(xy.shape[0]):
+        out[i] = _verdict(xy[i, 0], xy[i, 1], state, grid, gx0, gy0, cell)
+
+
+@_jit
+def _first_blocked(x, y, ask, state, grid, gx0, gy0, cell, cx, cy, free2, required,
+                   pts, head, nxt, x0, y0, size, first):
+    """``first[k]``: index of the first sample of trajectory k closer than ``required`` (n if none).
+
+    A sample is free without a test if not asked about (``ask``, when it has
+    the samples' shape), or if within ``sqrt(free2)`` of (cx, cy); otherwise
+    the grid's verdict ``state`` (when ``grid``: 0 free, 1 undecided,
+    2 blocked; outside it, undecided) and, for an undecided one, the exact
+    test. Returns False, leaving ``first`` partly filled, at a non-finite sample.
+    """
+    n_k, n = x.shape
+    asked = ask.shape[0] == n_k
+    reach = required * (1.0 + 1e-9) + 1e-12
+    r2 = required * required
+    for k in range(n_k):
+        first[k] = n
+        for s in range(n):
+            if asked and not ask[k, s]:
+                continue
+            xs = x[k, s]
+            ys = y[k, s]
+            if not (math.isfinite(xs) and math.isfinite(ys)):
+                return False
+            dx = xs - cx
+            dy = ys - cy
+            if dx * dx + dy * dy <= free2:
+                continue
+            verdict = _verdict(xs, ys, state, grid, gx0, gy0, cell)
+            if verdict == 0:
+                continue
+            if verdict == 1:
+                d2 = _nearest2(xs, ys, reach, r2, required, pts, head, nxt, x0, y0, size)
+                if not (d2 < r2 and math.sqrt(d2) < required):
+                    continue
+            first[k] = s
+            break
+    return True
+
+
+#: The kernels' grid arguments of a map without a grid.
+_NO_GRID = (np.zeros((1, 1), dtype=np.uint8), False, 0.0, 0.0, 1.0)
+
+
+class PointMap:
+    """The LRF hit points sensed so far, with a conservative grid for fast clearance tests.
+
+    Points are kept one per 1 cm cell (the first seen) and never forgotten
+    (the world is static). Clearance queries are *exact* with respect to the
+    kept points; the grid only accelerates them. Every 2 cm grid cell is
+    classified against the cells holding points: a sample in a cell whose
+    centre is at least ``clearance + cell*sqrt(2)`` from every point cell's
+    centre is surely free, one within ``clearance - cell*sqrt(2)`` of some
+    point cell's centre is surely blocked, and only samples in between (a
+    ring about 6 cm wide around the obstacles) are measured, against the
+    points of the :attr:`BUCKET` buckets within reach.
+
+    Parameters
+    ----------
+    bounds : (xmin, ymin, xmax, ymax)
+        Extent of the world [m]; the grid covers it with a margin.
+    clearance : float
+        The clearance ``radius + margin`` [m] the grid is built for.
+    cell : float
+        Grid cell [m]. Default 0.02 (two byte grids: 13 MB for the 30 m x 84 m factory);
+        coarser in a world that would need more than :attr:`MAX_CELLS` cells.
+
+    Raises
+    ------
+    ValueError
+        From :meth:`add`, for points outside ``bounds``.
+    """
+
+    #: De-duplication cell [m] of the kept points.
+    KEEP_CELL = 0.01
+
+    #: Largest grid (cells); a larger world gets a proportionally coarser
+    #: cell, which changes no answer (the grid only sorts out the exact queries).
+    MAX_CELLS = 20_000_000
+
+    #: Side [m] of the buckets the points are filed in for exact queries;
+    #: coarser in a world that would need more than :attr:`MAX_BUCKETS`.
+    BUCKET = 0.2
+    MAX_BUCKETS = 4_000_000
+
+    #: Radius [m] of the first, bounded try of an unbounded :meth:`distance`.
+    LOCAL_PAD = 0.5
+
+    def __init__(self, bounds, clearance: float, cell: float = 0.02):
+        xmin, ymin, xmax, ymax = (float(b) for b in bounds)
+        self.clearance = float(clearance)
+        area = (xmax - xmin + 2 * self.clearance + 4 * cell) * (ymax - ymin + 2 * self.clearance + 4 * cell)
+        self.cell = max(float(cell), 1.01 * math.sqrt(area / self.MAX_CELLS))
+        pad = self.clearance + 2.0 * self.cell
+        self.origin = np.array([xmin - pad, ymin - pad])
+        self.shape = (int(math.ceil((xmax - xmin + 2 * pad) / self.cell)) + 1,
+                      int(math.ceil((ymax - ymin + 2 * pad) / self.cell)) + 1)
+        self._has_point = np.zeros(self.shape, dtype=bool)
+        # Per cell: 0 surely free, 1 undecided (ring), 2 surely blocked.
+        self._state = np.zeros(self.shape, dtype=np.uint8)
+        slack = self.cell * math.sqrt(2.0)
+        n = int(math.ceil((self.clearance + slack) / self.cell))
+        oi, oj = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1), indexing="ij")
+        r = self.cell * np.hypot(oi, oj)
+        self._outer_off = np.column_stack([oi[r < self.clearance + slack], oj[r < self.clearance + slack]])
+        self._inner_off = np.column_stack([oi[r < self.clearance - slack], oj[r < self.clearance - slack]])
+        self._outer_flat = self._outer_off[:, 0] * self.shape[1] + self._outer_off[:, 1]
+        self._inner_flat = self._inner_off[:, 0] * self.shape[1] + self._inner_off[:, 1]
+        self._stamp_reach = int(np.abs(self._outer_off).max())  # cells a stamp reaches from its centre
+        self._keys: set[int] = set()
+        self._init_buckets(self.origin, self.origin + self.cell * (np.array(self.shape) - 1))
+
+    def _init_buckets(self, lo, hi) -> None:
+        """Empty point storage and buckets covering the box ``lo``-``hi``."""
+        extent = np.maximum(np.asarray(hi, dtype=float) - lo, 0.0)
+        self._bucket = max(self.BUCKET, 1.01 * math.sqrt((extent[0] + self.BUCKET) * (extent[1] + self.BUCKET)
+                                                         / self.MAX_BUCKETS))
+        self._bucket_origin = np.asarray(lo, dtype=float).copy()
+        nb = (int(extent[0] // self._bucket) + 1, int(extent[1] // self._bucket) + 1)
+        self._head = np.full(nb, -1, dtype=np.int64)
+        self._buf = np.zeros((64, 2))
+        self._next = np.full(64, -1, dtype=np.int64)
+        self._n = 0
+        self._tree: cKDTree | None = None
+
+    def _store(self, new: np.ndarray) -> None:
+        """Append points (inside the buckets' box) to the storage and file them in their buckets."""
+        n, m = self._n, len(new)
+        if n + m > len(self._buf):
+            cap = max(2 * len(self._buf), n + m)
+            self._buf = np.concatenate([self._buf[:n], np.zeros((cap - n, 2))])
+            self._next = np.concatenate([self._next[:n], np.full(cap - n, -1, dtype=np.int64)])
+        self._buf[n:n + m] = new
+        self._n = n + m
+        _link(self._head, self._next, self._buf, n, n + m, *self._bucket_origin, self._bucket)
+
+    @property
+    def _points(self) -> np.ndarray:
+        return self._buf[:self._n]
+
+    @property
+    def points(self) -> np.ndarray:
+        """The kept points, shape (M, 2) [m] (a read-only view)."""
+        view = self._points.view()
+        view.setflags(write=False)
+        return view
+
+    def add(self, points) -> None:
+        """Remember new hit points (world frame, shape (M, 2))."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if len(pts) == 0:
+            return
+        u = (pts - self.origin) / self.cell
+        if not (np.all(np.isfinite(u)) and u.min() >= 1 and np.all(u.max(axis=0) < np.array(self.shape) - 1)):
+            raise ValueError("points must be finite and lie within the map's bounds")
+        cells = np.floor(pts / self.KEEP_CELL).astype(np.int64)
+        key = cells[:, 0] * 4_294_967_296 + cells[:, 1]
+        key, first = np.unique(key, return_index=True)
+        fresh = np.fromiter((k not in self._keys for k in key.tolist()), bool, key.size)
+        if not fresh.any():
+            return
+        self._keys.update(key[fresh].tolist())
+        new = pts[np.sort(first[fresh])]
+        self._store(new)
+        ij = np.floor((new - self.origin) / self.cell).astype(np.int64)
+        flat = np.unique(ij[:, 0] * self.shape[1] + ij[:, 1])
+        flat = flat[~self._has_point.ravel()[flat]]
+        if flat.size == 0:
+            return
+        self._has_point.ravel()[flat] = True
+        ij = np.column_stack(np.divmod(flat, self.shape[1]))
+        state = self._state
+        reach = self._stamp_reach
+        if ij.min() >= reach and (ij.max(axis=0) < np.array(self.shape) - reach).all():
+            # Every stamp lies inside the grid: offset the flat indices directly.
+            for value, off in ((1, self._outer_flat), (2, self._inner_flat)):
+                s = (flat[:, None] + off[None]).ravel()
+                state.ravel()[s] = np.maximum(state.ravel()[s], value)
+            return
+        for value, off in ((1, self._outer_off), (2, self._inner_off)):
+            s = (ij[:, None, :] + off[None]).reshape(-1, 2)
+            s = s[(s[:, 0] >= 0) & (s[:, 0] < self.shape[0]) & (s[:, 1] >= 0) & (s[:, 1] < self.shape[1])]
+            s = s[:, 0] * self.shape[1] + s[:, 1]
+            state.ravel()[s] = np.maximum(state.ravel()[s], value)
+
+    def distance(self, xy, bound: float = np.inf) -> np.ndarray:
+        """Exact distance from each position (N, 2) to the nearest kept point.
+
+        Distances >= ``bound`` are reported as inf (as are all if there is no
+        point), exactly as ``cKDTree(points).query(xy, distance_upper_bound=bound)``
+        reports them. A finite ``bound`` reads only the buckets within it; an
+        unbounded query goes to a k-d tree of all points for the positions
+        with no point within :attr:`LOCAL_PAD`.
+
+        Raises
+        ------
+        ValueError
+            If a position is not finite or ``bound`` is not >= 0 (inf allowed).
+        """
+        xy = np.ascontiguousarray(xy, dtype=float).reshape(-1, 2)
+        if not bound >= 0:
+            raise ValueError(f"bound must be >= 0 (inf for none), got {bound!r}")
+        if not np.isfinite(xy).all():
+            raise ValueError("positions must be finite")
+        if self._n == 0 or len(xy) == 0:
+            return np.full(len(xy), np.inf)
+        if bound == math.inf:
+            d = self.distance(xy, self.LOCAL_PAD)
+            far = ~np.isfinite(d)
+            if far.any():
+                if self._tree is None or self._tree.n != self._n:
+                    self._tree = cKDTree(self._points)
+                d[far] = self._tree.query(xy[far])[0]
+            return d
+        out = np.empty(len(xy))
+        _distances(xy, float(bound), self._buf, self._head, self._next, *self._bucket_origin, self._bucket, out)
+        return out
+
+    def first_blocked(self, x, y, required: float, *, ask=None, centre=(0.0, 0.0), free: float = 0.0) -> np.ndarray:
+        """Index of each trajectory's first sample closer than ``required`` to a kept point.
+
+        Parameters
+        ----------
+        x, y : ndarray (K, n)
+            Sample coordinates [m] of K trajectories, in time order.
+        required : float
+            Clearance [m]; the grid decides only when it equals :attr:`clearance`.
+        ask : ndarray of bool (K, n), optional
+            Samples to test; the others count as free. Default all.
+        centre, free : (float, float), float
+            Samples within ``free`` [m] of ``centre`` count as free (a
+            1-Lipschitz bound from a position of known clearance).
+
+        Returns
+        -------
+        ndarray of int (K,)
+            The first blocked sample's index, n where none is (exact).
+
+        Raises
+        ------
+        ValueError
+            If a sample that has to be tested is not finite.
+        """
+        x = np.ascontiguousarray(x, dtype=float)
+        y = np.ascontiguousarray(y, dtype=float)
+        first = np.empty(x.shape[0], dtype=np.int64)
+        if self._n == 0:
+            first[:] = x.shape[1]
+            return first
+        ask = np.zeros((0, 0), dtype=bool) if ask is None else np.ascontiguousarray(ask, dtype=bool)
+        ok = _first_blocked(x, y, ask, *self._grid(required), float(centre[0]), float(centre[1]), float(free) ** 2,
+                            float(required), self._buf, self._head, self._next, *self._bucket_origin, self._bucket,
+                            first)
+        if not ok:
+            raise ValueError("trajectory samples must be finite")
+        return first
+
+    def _grid(self, required: float) -> tuple:
+        """``(state, grid, x0, y0, cell)`` for the kernels; ``grid`` False where the grid does not answer."""
+        if self._state is None:
+            return _NO_GRID
+        return self._state, required == self.clearance, self.origin[0], self.origin[1], self.cell
+
+    def classify(self, xy, required: float) -> np.ndarray:
+        """Grid verdict per position (N, 2): 0 surely free, 1 undecided, 2 surely blocked.
+
+        "Blocked" means closer than ``required`` to a kept point. Without a
+        grid for this clearance (``required != clearance``), and off the grid,
+        a position is undecided; with no point at all, free.
+        """
+        xy = np.ascontiguousarray(xy, dtype=float).reshape(-1, 2)
+        out = np.zeros(len(xy), dtype=np.uint8)
+        if self._n:
+            _classify(xy, *self._grid(required), out)
+        return out
+
+    def verdict(self, x: float, y: float, required: float) -> int:
+        """:meth:`classify` of one position, without arrays."""
+        return _verdict(x, y, *self._grid(required)) if self._n else 0
+
+    def blocked(self, xy, required: float) -> np.ndarray:
+        """Whether each position (N, 2) is closer than ``required`` to a kept point (exact)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        state = self.classify(xy, required)
+        out = state == 2
+        ring = state == 1
+        if ring.any():
+            out[ring] = self.distance(xy[ring], required) < required
+        return out
+
+    @classmethod
+    def from_points(cls, points) -> "PointMap":
+        """A map of the given points without a grid (every query exact)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if not np.isfinite(pts).all():
+            raise ValueError("points must be finite")
+        pm = cls.__new__(cls)
+        pm.clearance, pm.cell, pm._state = np.nan, np.nan, None
+        lo = pts.min(axis=0) if len(pts) else np.zeros(2)
+        hi = pts.max(axis=0) if len(pts) else np.zeros(2)
+        pm._init_buckets(lo, hi)
+        pm._store(pts)
+        return pm

@@ -1,0 +1,158 @@
+"""Tests of fahp.pointmap: the DWA's memory of LRF points and its exact, compiled clearance tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial import cKDTree
+
+from fahp.pointmap import PointMap
+
+
+def wall_points(x, y0=-2.0, y1=2.0, step=0.01):
+    y = np.arange(y0, y1 + 1e-12, step)
+    return np.column_stack([np.full_like(y, x), y])
+
+
+def brute_distance(points, xy):
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    if len(points) == 0:
+        return np.full(len(xy), np.inf)
+    return np.sqrt(((xy[:, None, :] - points[None]) ** 2).sum(-1)).min(axis=1)
+
+
+def tree_first_blocked(points, x, y, required):
+    """The reference: a k-d tree of all points, asked about every sample; first True per row (n if none)."""
+    d, _ = cKDTree(points).query(np.column_stack([x.ravel(), y.ravel()]), distance_upper_bound=required)
+    hit = (d < required).reshape(x.shape)
+    return np.where(hit.any(axis=1), np.argmax(hit, axis=1), x.shape[1])
+
+
+def test_pointmap_is_exact():
+    rng = np.random.default_rng(5)
+    pm = PointMap((0, 0, 6, 6), 0.35)
+    pts = np.concatenate([wall_points(3.0, 1.0, 5.0), rng.uniform(0, 6, (300, 2))])
+    pm.add(pts[:200])
+    pm.add(pts[150:])  # overlapping batches
+    q = rng.uniform(-0.5, 6.5, (5000, 2))
+    ref = brute_distance(pm.points, q)
+    for required in (0.35, 0.2):
+        assert np.array_equal(pm.blocked(q, required), ref < required)
+    assert np.allclose(pm.distance(q), ref)
+    # One point per 1 cm cell is kept; every input point is within a cell diagonal of one.
+    assert brute_distance(pm.points, pts).max() <= 0.01 * math.sqrt(2) + 1e-12
+    assert len(pm.points) <= len(pts)
+
+
+def test_bounded_distances_are_a_kd_trees_bit_for_bit():
+    # The buckets are read in a compiled loop; the answers are those of a tree of all points, bit for bit,
+    # wherever the queries are, whatever the bound, and whenever points come (the storage grows).
+    rng = np.random.default_rng(8)
+    pm = PointMap((0, 0, 20, 20), 0.35)
+    for step in range(30):
+        if step % 3 == 0:
+            pm.add(rng.uniform(0, 20, (40, 2)))
+        centre = rng.uniform(0, 20, 2)
+        q = centre + rng.uniform(-1.5, 1.5, (200, 2))
+        bound = float(rng.choice([0.0, 0.35, 0.8, 2.5, 100.0, np.inf]))
+        want, _ = cKDTree(pm.points).query(q, distance_upper_bound=bound)
+        assert np.array_equal(pm.distance(q, bound), want)
+
+
+def test_a_distance_equal_to_the_bound_is_not_reported():
+    pm = PointMap.from_points([[0.0, 0.0]])
+    assert pm.distance([[0.5, 0.0]], 0.5)[0] == math.inf  # 0.25 is not below 0.5**2
+    assert cKDTree([[0.0, 0.0]]).query([[0.5, 0.0]], distance_upper_bound=0.5)[0][0] == math.inf
+    assert pm.distance([[0.5, 0.0]], 0.5000001)[0] == 0.5
+    assert pm.distance([[3.0, 4.0]])[0] == 5.0  # unbounded: beyond LOCAL_PAD, from the tree of all points
+
+
+def test_first_blocked_by_hand():
+    # A wall at x = 2; trajectories straight along +x from x = 0 in 0.1 m steps, clearance 0.35:
+    # the first sample closer than 0.35 to the wall is x = 1.7 (1.65 + a tenth ...), index 17.
+    pm = PointMap((-1, -3, 4, 3), 0.35)
+    pm.add(wall_points(2.0, -2.0, 2.0))
+    x = np.tile(np.arange(0.0, 3.0, 0.1), (3, 1))
+    y = np.array([[0.0], [1.0], [2.9]]) * np.ones_like(x)
+    first = pm.first_blocked(x, y, 0.35)
+    assert first.tolist() == [17, 17, 30]  # the third row passes above the wall's end (2.9 - 2.0 > 0.35)
+    # Samples not asked about, and those within `free` of the centre, count as free.
+    ask = x >= 1.85
+    assert pm.first_blocked(x, y, 0.35, ask=ask).tolist() == [19, 19, 30]
+    assert pm.first_blocked(x, y, 0.35, centre=(1.2, 0.0), free=0.65).tolist() == [19, 17, 30]
+    # Without a grid for this clearance, every sample is measured: the same answer.
+    assert pm.first_blocked(x, y, 0.3).tolist() == tree_first_blocked(pm.points, x, y, 0.3).tolist()
+
+
+def test_first_blocked_refuses_non_finite_samples():
+    pm = PointMap((0, 0, 4, 4), 0.35)
+    pm.add(wall_points(2.0, 0.5, 3.5))
+    x = np.array([[0.5, 1.0, np.nan]])
+    y = np.array([[1.0, 1.0, 1.0]])
+    with pytest.raises(ValueError, match="finite"):
+        pm.first_blocked(x, y, 0.35)
+    assert pm.first_blocked(x, y, 0.35, ask=np.array([[True, True, False]])).tolist() == [3]
+    with pytest.raises(ValueError, match="finite"):
+        PointMap.from_points([[0.0, np.inf]])
+
+
+def test_an_empty_map_blocks_nothing():
+    for pm in (PointMap((0, 0, 4, 4), 0.35), PointMap.from_points(np.zeros((0, 2)))):
+        assert pm.first_blocked(np.ones((2, 5)), np.ones((2, 5)), 0.35).tolist() == [5, 5]
+        assert pm.distance([[1.0, 1.0]], 0.4)[0] == math.inf
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), required=st.sampled_from([0.35, 0.2, 0.6]),
+       n_points=st.integers(1, 400), spread=st.floats(0.05, 3.0))
+def test_first_blocked_is_the_trees_first_hit(seed, required, n_points, spread):
+    # Grid map (its clearance 0.35) and grid-free map against a k-d tree of all points, sample by sample.
+    rng = np.random.default_rng(seed)
+    pts = np.clip(rng.normal(2.5, spread, (n_points, 2)), 0.0, 5.0)
+    pm = PointMap((0, 0, 5, 5), 0.35)
+    pm.add(pts)
+    start = rng.uniform(0.0, 5.0, (40, 1, 2))
+    steps = rng.normal(0.0, 0.05, (40, 30, 2)).cumsum(axis=1)
+    x, y = start[..., 0] + steps[..., 0], start[..., 1] + steps[..., 1]
+    want = tree_first_blocked(pm.points, x, y, required)
+    assert np.array_equal(pm.first_blocked(x, y, required), want)
+    assert np.array_equal(PointMap.from_points(pm.points).first_blocked(x, y, required), want)
+
+
+def test_pointmap_distance_refuses_what_it_cannot_answer():
+    pm = PointMap((0, 0, 10, 10), 0.35)
+    pm.add(wall_points(5.0, 1.0, 9.0))
+    for bad in ([[np.nan, 5.0]], [[np.inf, 5.0]]):
+        with pytest.raises(ValueError, match="finite"):
+            pm.distance(bad, 0.4)
+    for bound in (np.nan, -1.0, -np.inf):
+        with pytest.raises(ValueError, match="bound must be >= 0"):
+            pm.distance([[5.1, 5.0]], bound)
+    # A refused query leaves the map answering as before.
+    assert pm.distance([[5.1, 5.0]], 0.4)[0] == pytest.approx(0.1)
+    assert pm.distance([[5.1, 5.0]])[0] == pytest.approx(0.1)
+    raw = PointMap.from_points(pm.points)  # the map without a grid answers alike
+    assert np.array_equal(raw.distance([[5.1, 5.0], [8.0, 8.0]], 0.4), pm.distance([[5.1, 5.0], [8.0, 8.0]], 0.4))
+
+
+def test_pointmap_rejects_points_outside_its_bounds():
+    pm = PointMap((0, 0, 2, 2), 0.35)
+    pm.add([[0.0, 0.0], [2.0, 2.0]])  # on the walls is fine
+    for bad in ([[3.0, 1.0]], [[1.0, -1.0]], [[np.nan, 1.0]]):
+        with pytest.raises(ValueError, match="within the map's bounds"):
+            pm.add(bad)
+
+
+def test_points_view_is_read_only_and_grows_with_the_storage():
+    pm = PointMap((0, 0, 30, 30), 0.35)
+    pm.add(wall_points(10.0, 0.5, 29.5))  # ~2900 points: the storage grows past its first 64 rows
+    pts = pm.points
+    assert 64 < len(pts) <= 2901 and not pts.flags.writeable
+    with pytest.raises(ValueError):
+        pts[0, 0] = 1.0
+    assert pm.distance([[10.2, 15.0]], 0.35)[0] == pytest.approx(0.2)
