@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import numba
 
-__all__ = ["jit"]
+__all__ = ["jit", "inline"]
 
 #: Decorator of the compiled loops (see the module docstring).
 jit = numba.njit(cache=True, nogil=True)
+#: The same, for a small function called per element from compiled loops: inlined into
+#: them (no call, and no reference counting of the arrays it is handed).
+inline = numba.njit(cache=True, nogil=True, inline="always")

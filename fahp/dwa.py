@@ -29,7 +29,7 @@ import numpy as np
 from .compiled import jit
 from .geometry import wrap_angle
 from .lrf import LRF, scan
-from .pointmap import PointMap
+from .pointmap import PointMap, closer, verdict
 from .result import NavigationResult
 from . import validate
 from .unicycle import UnicycleLimits
@@ -355,6 +355,70 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
     return geometry
 
 
+@jit
+def _window_hits(px, py, chord, cos_h, sin_h, ask, brake_chord, cos_b, sin_b, free2, required,
+                 state, answers, gx0, gy0, cell, pts, head, nxt, bx0, by0, size, first, brake_free, x_end, y_end):
+    """The window's collision tests, sample by sample, with the numbers of the numpy expressions.
+
+    Trajectory k = i * nw + j holds sample (vs[i], ws[j]). Held sample s is
+    ``(px + chord[k, s] cos_h[j, s], py + chord[k, s] sin_h[j, s])``; braking
+    sample s is ``(px, py)`` plus the running sum of ``brake_chord[k, :s+1]``
+    times the cos and sin of its angles (``numpy.cumsum``'s order). A sample
+    within ``sqrt(free2)`` of ``(px, py)`` or not asked about (``ask``, when it
+    has the held samples' shape) is free; any other is blocked if the grid's
+    :func:`fahp.pointmap.verdict` says so, or, where it is undecided, if
+    :func:`fahp.pointmap.closer` does. Fills ``first[k]`` (index of the first
+    blocked held sample, n if none), ``brake_free[k]`` and the braking
+    manoeuvre's end ``(x_end[k], y_end[k])``. Returns False at a non-finite sample.
+    """
+    n_k, n = chord.shape
+    nw = cos_h.shape[0]
+    nb = brake_chord.shape[1]
+    asked = ask.shape[0] == n_k
+    for k in range(n_k):
+        j = k % nw
+        first[k] = n
+        for s in range(n):
+            if asked and not ask[k, s]:
+                continue
+            xs = px + chord[k, s] * cos_h[j, s]
+            ys = py + chord[k, s] * sin_h[j, s]
+            if not (math.isfinite(xs) and math.isfinite(ys)):
+                return False
+            dx = xs - px
+            dy = ys - py
+            if dx * dx + dy * dy <= free2:
+                continue
+            v = verdict(xs, ys, state, answers, gx0, gy0, cell)
+            if v == 2 or (v == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)):
+                first[k] = s
+                break
+        free = True
+        sx = 0.0
+        sy = 0.0
+        xs = px
+        ys = py
+        for s in range(nb):
+            tx = brake_chord[k, s] * cos_b[j, s]
+            ty = brake_chord[k, s] * sin_b[j, s]
+            sx = tx if s == 0 else sx + tx
+            sy = ty if s == 0 else sy + ty
+            xs = px + sx
+            ys = py + sy
+            if free:
+                if not (math.isfinite(xs) and math.isfinite(ys)):
+                    return False
+                dx = xs - px
+                dy = ys - py
+                if dx * dx + dy * dy > free2:
+                    v = verdict(xs, ys, state, answers, gx0, gy0, cell)
+                    free = not (v == 2 or (v == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)))
+        brake_free[k] = free
+        x_end[k] = xs
+        y_end[k] = ys
+    return True
+
+
 # ---------------------------------------------------------------------------
 # One decision
 # ---------------------------------------------------------------------------
@@ -434,12 +498,8 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     # dist >= v^2 / (2 a_max) only; those are not asked about (geo.ask).
     # The angles depend on omega alone: their cos and sin are taken once per omega.
     ang = pose[2] + geo.half
-    x_h = (pose[0] + geo.chord.reshape(nv, nw, -1) * np.cos(ang)).reshape(nv * nw, -1)
-    y_h = (pose[1] + geo.chord.reshape(nv, nw, -1) * np.sin(ang)).reshape(nv * nw, -1)
     th_b = pose[2] + geo.brake_th
     mid = th_b[:, :-1] + geo.brake_half
-    x_b = pose[0] + np.cumsum((geo.brake_chord.reshape(nv, nw, -1) * np.cos(mid)).reshape(nv * nw, -1), axis=1)
-    y_b = pose[1] + np.cumsum((geo.brake_chord.reshape(nv, nw, -1) * np.sin(mid)).reshape(nv * nw, -1), axis=1)
     th_end = np.tile(th_b[:, -1], nv)
 
     required = radius + dwa.margin
@@ -450,15 +510,19 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
         # A newly seen point is already within the margin: demand only that
         # the robot gets no closer to the points than it is now.
         required = d0
-    # The first blocked sample of each trajectory (exact; the grid settles most samples), with the
+    # Each trajectory's first blocked sample (exact; the grid settles most samples), with the
     # distance function's 1-Lipschitz bound from the robot's position settling every sample of a
-    # turn on the spot.
-    n_h = x_h.shape[1]
-    first = pmap.first_blocked(x_h, y_h, required, ask=geo.ask, centre=pose[:2], free=d0 - required)
-    any_hit = first < n_h  # column j is sample j + 1
+    # turn on the spot. Column j of `first` is sample j + 1.
+    k = vf.size
+    first, brake_free = np.empty(k, dtype=np.int64), np.empty(k, dtype=bool)
+    x_end, y_end = np.empty(k), np.empty(k)
+    no_ask = np.zeros((0, 0), dtype=bool)
+    if not _window_hits(float(pose[0]), float(pose[1]), geo.chord, np.cos(ang), np.sin(ang),
+                        no_ask if geo.ask is None else geo.ask, geo.brake_chord, np.cos(mid), np.sin(mid),
+                        (d0 - required) ** 2, required, *pmap.kernel_args(required), first, brake_free, x_end, y_end):
+        raise ValueError("the pose must be finite")
     # Arc length of the last free sample before the first blocked one.
-    dist = np.where(any_hit, vf * dt * first, np.inf)
-    brake_free = pmap.first_blocked(x_b, y_b, required, centre=pose[:2], free=d0 - required) == x_b.shape[1]
+    dist = np.where(first < geo.chord.shape[1], vf * dt * first, np.inf)
     # Eq. 5 of Fox et al. is a continuous approximation of "can stop"; on the
     # maximal-deceleration row (vs[0]) the braking manoeuvre is exactly what
     # the robot will do, so there it alone decides (otherwise the
@@ -466,7 +530,7 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     fox = (vf <= np.sqrt(2.0 * dist * lim.a_max)) | (vf == vs[0])
     admissible = brake_free & fox
 
-    bearing = np.arctan2(goal[1] - y_b[:, -1], goal[0] - x_b[:, -1])
+    bearing = np.arctan2(goal[1] - y_end, goal[0] - x_end)
     heading = 1.0 - np.abs(wrap_angle(bearing - th_end)) / np.pi
     clear = np.minimum(dist, dwa.clearance_cap)
     vel = vf / lim.v_max

@@ -3,8 +3,8 @@
 :class:`PointMap` keeps every point the LRF has hit (one per 1 cm cell; the
 world is static) and answers two questions about them exactly: the distance
 from a position to the nearest point within a bound (:meth:`PointMap.distance`)
-and, for a batch of predicted trajectories, the first sample of each that
-comes closer than a clearance (:meth:`PointMap.first_blocked`). A 2 cm grid
+and whether a position comes closer than a clearance (:meth:`PointMap.blocked`;
+:func:`verdict` and :func:`closer` for the DWA's compiled window). A 2 cm grid
 settles most samples without a distance; the rest are measured against the
 points of the 0.2 m buckets round them, in compiled loops
 (:data:`fahp.compiled.jit`). A distance is ``sqrt(dx*dx + dy*dy)`` to the
@@ -20,9 +20,10 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .compiled import inline as _inline
 from .compiled import jit as _jit
 
-__all__ = ["PointMap"]
+__all__ = ["PointMap", "verdict", "closer"]
 
 
 @_jit
@@ -36,7 +37,7 @@ def _link(head, nxt, pts, start, stop, x0, y0, size):
         head[i, j] = k
 
 
-@_jit
+@_inline
 def _span(lo, hi, origin, size, n):
     """Bucket indices ``i0..i1`` covering ``[lo, hi]`` (i1 < i0 if none)."""
     a = (lo - origin) / size
@@ -48,8 +49,8 @@ def _span(lo, hi, origin, size, n):
     return i0, i1
 
 
-@_jit
-def _nearest2(x, y, reach, bound2, stop, pts, head, nxt, x0, y0, size):
+@_inline
+def _nearest2(x, y, reach, bound2, stop, pts, head, nxt, bx0, by0, size):
     """Smallest squared distance below ``bound2`` from (x, y) to a kept point (inf if none).
 
     Only buckets meeting the square of half-side ``reach`` round (x, y) are
@@ -57,8 +58,8 @@ def _nearest2(x, y, reach, bound2, stop, pts, head, nxt, x0, y0, size):
     below ``stop**2`` and its root below ``stop``); ``stop = 0`` never does.
     """
     nbx, nby = head.shape
-    i0, i1 = _span(x - reach, x + reach, x0, size, nbx)
-    j0, j1 = _span(y - reach, y + reach, y0, size, nby)
+    i0, i1 = _span(x - reach, x + reach, bx0, size, nbx)
+    j0, j1 = _span(y - reach, y + reach, by0, size, nby)
     best = math.inf
     stop2 = stop * stop
     for i in range(i0, i1 + 1):
@@ -77,19 +78,23 @@ def _nearest2(x, y, reach, bound2, stop, pts, head, nxt, x0, y0, size):
 
 
 @_jit
-def _distances(q, bound, pts, head, nxt, x0, y0, size, out):
+def _distances(q, bound, pts, head, nxt, bx0, by0, size, out):
     """``out[i]``: distance from q[i] to the nearest kept point if its square is below ``bound**2``, else inf."""
     reach = bound * (1.0 + 1e-9) + 1e-12
     bound2 = bound * bound
     for i in range(q.shape[0]):
-        d2 = _nearest2(q[i, 0], q[i, 1], reach, bound2, 0.0, pts, head, nxt, x0, y0, size)
+        d2 = _nearest2(q[i, 0], q[i, 1], reach, bound2, 0.0, pts, head, nxt, bx0, by0, size)
         out[i] = math.sqrt(d2) if d2 < bound2 else math.inf
 
 
-@_jit
-def _verdict(x, y, state, grid, gx0, gy0, cell):
-    """The grid's verdict on (x, y): 0 surely free, 1 undecided, 2 surely blocked (1 off the grid or without one)."""
-    if not grid:
+@_inline
+def verdict(x, y, state, answers, gx0, gy0, cell):
+    """The grid's verdict on (x, y): 0 surely free, 1 undecided, 2 surely blocked.
+
+    The grid arguments are the first five of :meth:`PointMap.kernel_args`;
+    off the grid, or where it does not answer for the clearance, 1.
+    """
+    if not answers:
         return 1
     ux = (x - gx0) / cell
     uy = (y - gy0) / cell
@@ -98,51 +103,30 @@ def _verdict(x, y, state, grid, gx0, gy0, cell):
     return 1
 
 
-@_jit
-def _classify(xy, state, grid, gx0, gy0, cell, out):
-    """``out[i]``: :func:`_verdict` of position i."""
-    for i in range(xy.shape[0]):
-        out[i] = _verdict(xy[i, 0], xy[i, 1], state, grid, gx0, gy0, cell)
+@_inline
+def closer(x, y, required, pts, head, nxt, bx0, by0, size):
+    """Whether a kept point is closer than ``required`` to (x, y): ``d < required`` of a k-d tree query
+    bounded by ``required``, exactly (``d**2`` below ``required**2`` and ``d`` below ``required``).
 
-
-@_jit
-def _first_blocked(x, y, ask, state, grid, gx0, gy0, cell, cx, cy, free2, required,
-                   pts, head, nxt, x0, y0, size, first):
-    """``first[k]``: index of the first sample of trajectory k closer than ``required`` (n if none).
-
-    A sample is free without a test if not asked about (``ask``, when it has
-    the samples' shape), or if within ``sqrt(free2)`` of (cx, cy); otherwise
-    the grid's verdict ``state`` (when ``grid``: 0 free, 1 undecided,
-    2 blocked; outside it, undecided) and, for an undecided one, the exact
-    test. Returns False, leaving ``first`` partly filled, at a non-finite sample.
+    The bucket arguments are the last six of :meth:`PointMap.kernel_args`; ``(x, y)`` must be finite.
     """
-    n_k, n = x.shape
-    asked = ask.shape[0] == n_k
-    reach = required * (1.0 + 1e-9) + 1e-12
     r2 = required * required
-    for k in range(n_k):
-        first[k] = n
-        for s in range(n):
-            if asked and not ask[k, s]:
-                continue
-            xs = x[k, s]
-            ys = y[k, s]
-            if not (math.isfinite(xs) and math.isfinite(ys)):
-                return False
-            dx = xs - cx
-            dy = ys - cy
-            if dx * dx + dy * dy <= free2:
-                continue
-            verdict = _verdict(xs, ys, state, grid, gx0, gy0, cell)
-            if verdict == 0:
-                continue
-            if verdict == 1:
-                d2 = _nearest2(xs, ys, reach, r2, required, pts, head, nxt, x0, y0, size)
-                if not (d2 < r2 and math.sqrt(d2) < required):
-                    continue
-            first[k] = s
-            break
-    return True
+    d2 = _nearest2(x, y, required * (1.0 + 1e-9) + 1e-12, r2, required, pts, head, nxt, bx0, by0, size)
+    return d2 < r2 and math.sqrt(d2) < required
+
+
+@_jit
+def _blocked(xy, required, state, answers, gx0, gy0, cell, pts, head, nxt, bx0, by0, size, out):
+    """``out[i]``: whether position i is closer than ``required`` to a kept point: the grid's
+    :func:`verdict`, and :func:`closer` where it is undecided.
+
+    (Compiled callers spell this out rather than call a function doing it: numba inlines
+    one level only, and a call per sample costs more than the test.)
+    """
+    for i in range(xy.shape[0]):
+        x, y = xy[i, 0], xy[i, 1]
+        v = verdict(x, y, state, answers, gx0, gy0, cell)
+        out[i] = v == 2 or (v == 1 and closer(x, y, required, pts, head, nxt, bx0, by0, size))
 
 
 #: The kernels' grid arguments of a map without a grid.
@@ -320,79 +304,46 @@ class PointMap:
                 d[far] = self._tree.query(xy[far])[0]
             return d
         out = np.empty(len(xy))
-        _distances(xy, float(bound), self._buf, self._head, self._next, *self._bucket_origin, self._bucket, out)
+        _distances(xy, float(bound), *self.kernel_args(bound)[5:], out)
         return out
 
-    def first_blocked(self, x, y, required: float, *, ask=None, centre=(0.0, 0.0), free: float = 0.0) -> np.ndarray:
-        """Index of each trajectory's first sample closer than ``required`` to a kept point.
+    def kernel_args(self, required: float) -> tuple:
+        """The map as compiled code reads it (:func:`verdict`, :func:`closer`), eleven arguments.
 
-        Parameters
-        ----------
-        x, y : ndarray (K, n)
-            Sample coordinates [m] of K trajectories, in time order.
-        required : float
-            Clearance [m]; the grid decides only when it equals :attr:`clearance`.
-        ask : ndarray of bool (K, n), optional
-            Samples to test; the others count as free. Default all.
-        centre, free : (float, float), float
-            Samples within ``free`` [m] of ``centre`` count as free (a
-            1-Lipschitz bound from a position of known clearance).
-
-        Returns
-        -------
-        ndarray of int (K,)
-            The first blocked sample's index, n where none is (exact).
-
-        Raises
-        ------
-        ValueError
-            If a sample that has to be tested is not finite.
+        The grid, ``(state, answers, x0, y0, cell)``, ``answers`` False where
+        it does not answer for ``required``; then the buckets, ``(points, head,
+        next, x0, y0, size)``: linked lists of the point indices per bucket.
+        Valid until the next :meth:`add`. (Flat, not two tuples: compiled code
+        unpacking a tuple of arrays pays for reference counting per call.)
         """
-        x = np.ascontiguousarray(x, dtype=float)
-        y = np.ascontiguousarray(y, dtype=float)
-        first = np.empty(x.shape[0], dtype=np.int64)
-        if self._n == 0:
-            first[:] = x.shape[1]
-            return first
-        ask = np.zeros((0, 0), dtype=bool) if ask is None else np.ascontiguousarray(ask, dtype=bool)
-        ok = _first_blocked(x, y, ask, *self._grid(required), float(centre[0]), float(centre[1]), float(free) ** 2,
-                            float(required), self._buf, self._head, self._next, *self._bucket_origin, self._bucket,
-                            first)
-        if not ok:
-            raise ValueError("trajectory samples must be finite")
-        return first
+        grid = _NO_GRID if self._state is None else (
+            self._state, required == self.clearance, float(self.origin[0]), float(self.origin[1]), self.cell)
+        return (*grid, self._buf, self._head, self._next, float(self._bucket_origin[0]),
+                float(self._bucket_origin[1]), self._bucket)
 
-    def _grid(self, required: float) -> tuple:
-        """``(state, grid, x0, y0, cell)`` for the kernels; ``grid`` False where the grid does not answer."""
-        if self._state is None:
-            return _NO_GRID
-        return self._state, required == self.clearance, self.origin[0], self.origin[1], self.cell
-
-    def classify(self, xy, required: float) -> np.ndarray:
-        """Grid verdict per position (N, 2): 0 surely free, 1 undecided, 2 surely blocked.
+    def verdict(self, x: float, y: float, required: float) -> int:
+        """The grid's verdict on one position: 0 surely free, 1 undecided, 2 surely blocked.
 
         "Blocked" means closer than ``required`` to a kept point. Without a
         grid for this clearance (``required != clearance``), and off the grid,
         a position is undecided; with no point at all, free.
         """
-        xy = np.ascontiguousarray(xy, dtype=float).reshape(-1, 2)
-        out = np.zeros(len(xy), dtype=np.uint8)
-        if self._n:
-            _classify(xy, *self._grid(required), out)
-        return out
-
-    def verdict(self, x: float, y: float, required: float) -> int:
-        """:meth:`classify` of one position, without arrays."""
-        return _verdict(x, y, *self._grid(required)) if self._n else 0
+        return verdict(float(x), float(y), *self.kernel_args(required)[:5]) if self._n else 0
 
     def blocked(self, xy, required: float) -> np.ndarray:
-        """Whether each position (N, 2) is closer than ``required`` to a kept point (exact)."""
-        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        state = self.classify(xy, required)
-        out = state == 2
-        ring = state == 1
-        if ring.any():
-            out[ring] = self.distance(xy[ring], required) < required
+        """Whether each position (N, 2) is closer than ``required`` to a kept point (exact).
+
+        Raises
+        ------
+        ValueError
+            If a position is not finite.
+        """
+        xy = np.ascontiguousarray(xy, dtype=float).reshape(-1, 2)
+        if not np.isfinite(xy).all():
+            raise ValueError("positions must be finite")
+        out = np.zeros(len(xy), dtype=bool)
+        if self._n:
+            _blocked(xy, float(required), *self.kernel_args(required), out)
         return out
 
     @classmethod

@@ -26,11 +26,10 @@ def brute_distance(points, xy):
     return np.sqrt(((xy[:, None, :] - points[None]) ** 2).sum(-1)).min(axis=1)
 
 
-def tree_first_blocked(points, x, y, required):
-    """The reference: a k-d tree of all points, asked about every sample; first True per row (n if none)."""
-    d, _ = cKDTree(points).query(np.column_stack([x.ravel(), y.ravel()]), distance_upper_bound=required)
-    hit = (d < required).reshape(x.shape)
-    return np.where(hit.any(axis=1), np.argmax(hit, axis=1), x.shape[1])
+def tree_blocked(points, xy, required):
+    """The reference: a k-d tree of all points, ``d < required`` of a query bounded by ``required``."""
+    d, _ = cKDTree(points).query(xy, distance_upper_bound=required)
+    return d < required
 
 
 def test_pointmap_is_exact():
@@ -72,56 +71,52 @@ def test_a_distance_equal_to_the_bound_is_not_reported():
     assert pm.distance([[3.0, 4.0]])[0] == 5.0  # unbounded: beyond LOCAL_PAD, from the tree of all points
 
 
-def test_first_blocked_by_hand():
-    # A wall at x = 2; trajectories straight along +x from x = 0 in 0.1 m steps, clearance 0.35:
-    # the first sample closer than 0.35 to the wall is x = 1.7 (1.65 + a tenth ...), index 17.
+def test_blocked_by_hand():
+    # A wall at x = 2 (points every cm from y = -2 to 2), clearance 0.35 (the grid's) and 0.3 (no grid).
     pm = PointMap((-1, -3, 4, 3), 0.35)
     pm.add(wall_points(2.0, -2.0, 2.0))
-    x = np.tile(np.arange(0.0, 3.0, 0.1), (3, 1))
-    y = np.array([[0.0], [1.0], [2.9]]) * np.ones_like(x)
-    first = pm.first_blocked(x, y, 0.35)
-    assert first.tolist() == [17, 17, 30]  # the third row passes above the wall's end (2.9 - 2.0 > 0.35)
-    # Samples not asked about, and those within `free` of the centre, count as free.
-    ask = x >= 1.85
-    assert pm.first_blocked(x, y, 0.35, ask=ask).tolist() == [19, 19, 30]
-    assert pm.first_blocked(x, y, 0.35, centre=(1.2, 0.0), free=0.65).tolist() == [19, 17, 30]
-    # Without a grid for this clearance, every sample is measured: the same answer.
-    assert pm.first_blocked(x, y, 0.3).tolist() == tree_first_blocked(pm.points, x, y, 0.3).tolist()
+    q = np.array([[1.75, 0.0], [1.6, 0.0], [1.66, 1.0], [2.0, 2.34], [2.0, 2.36], [1.7, 2.9]])
+    assert pm.blocked(q, 0.35).tolist() == [True, False, True, True, False, False]
+    assert [pm.verdict(x, y, 0.35) for x, y in q[:2]] == [2, 0]  # settled by the grid alone
+    assert pm.verdict(1.66, 1.0, 0.3) == 1  # no grid for this clearance: undecided, measured
+    assert pm.blocked(q, 0.3).tolist() == [True, False, False, False, False, False]
+    assert pm.blocked(q, 0.3).tolist() == tree_blocked(pm.points, q, 0.3).tolist()
 
 
-def test_first_blocked_refuses_non_finite_samples():
+def test_blocked_refuses_non_finite_positions():
     pm = PointMap((0, 0, 4, 4), 0.35)
     pm.add(wall_points(2.0, 0.5, 3.5))
-    x = np.array([[0.5, 1.0, np.nan]])
-    y = np.array([[1.0, 1.0, 1.0]])
-    with pytest.raises(ValueError, match="finite"):
-        pm.first_blocked(x, y, 0.35)
-    assert pm.first_blocked(x, y, 0.35, ask=np.array([[True, True, False]])).tolist() == [3]
+    for bad in ([[np.nan, 1.0]], [[1.0, -np.inf]]):
+        with pytest.raises(ValueError, match="finite"):
+            pm.blocked(bad, 0.35)
     with pytest.raises(ValueError, match="finite"):
         PointMap.from_points([[0.0, np.inf]])
 
 
 def test_an_empty_map_blocks_nothing():
     for pm in (PointMap((0, 0, 4, 4), 0.35), PointMap.from_points(np.zeros((0, 2)))):
-        assert pm.first_blocked(np.ones((2, 5)), np.ones((2, 5)), 0.35).tolist() == [5, 5]
+        assert pm.blocked([[1.0, 1.0], [2.0, 2.0]], 0.35).tolist() == [False, False]
+        assert pm.verdict(1.0, 1.0, 0.35) == 0
         assert pm.distance([[1.0, 1.0]], 0.4)[0] == math.inf
 
 
 @settings(max_examples=60, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), required=st.sampled_from([0.35, 0.2, 0.6]),
        n_points=st.integers(1, 400), spread=st.floats(0.05, 3.0))
-def test_first_blocked_is_the_trees_first_hit(seed, required, n_points, spread):
-    # Grid map (its clearance 0.35) and grid-free map against a k-d tree of all points, sample by sample.
+def test_blocked_is_the_trees_verdict(seed, required, n_points, spread):
+    # Grid map (its clearance 0.35) and grid-free map against a k-d tree of all points, position by
+    # position, many of them within a few cm of the clearance.
     rng = np.random.default_rng(seed)
     pts = np.clip(rng.normal(2.5, spread, (n_points, 2)), 0.0, 5.0)
     pm = PointMap((0, 0, 5, 5), 0.35)
     pm.add(pts)
-    start = rng.uniform(0.0, 5.0, (40, 1, 2))
-    steps = rng.normal(0.0, 0.05, (40, 30, 2)).cumsum(axis=1)
-    x, y = start[..., 0] + steps[..., 0], start[..., 1] + steps[..., 1]
-    want = tree_first_blocked(pm.points, x, y, required)
-    assert np.array_equal(pm.first_blocked(x, y, required), want)
-    assert np.array_equal(PointMap.from_points(pm.points).first_blocked(x, y, required), want)
+    near = pm.points[rng.integers(0, len(pm.points), 500)]
+    ang = rng.uniform(-np.pi, np.pi, 500)
+    r = required + rng.normal(0.0, 0.02, 500)
+    q = np.concatenate([near + np.column_stack([r * np.cos(ang), r * np.sin(ang)]), rng.uniform(-0.5, 5.5, (500, 2))])
+    want = tree_blocked(pm.points, q, required)
+    assert np.array_equal(pm.blocked(q, required), want)
+    assert np.array_equal(PointMap.from_points(pm.points).blocked(q, required), want)
 
 
 def test_pointmap_distance_refuses_what_it_cannot_answer():
