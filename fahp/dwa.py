@@ -311,11 +311,13 @@ class _Geometry(NamedTuple):
     wf: np.ndarray
     command: tuple[float, float]
     half: np.ndarray  # (nw, n_h): omega t / 2 at the held samples 1..n_h, per omega of ws
-    chord: np.ndarray  # (K, n_h): v t sinc(omega t / 2), the same samples
-    ask: np.ndarray | None  # (K, n_h) samples within reach; None if all are
+    t: np.ndarray  # (n_h,): their times
+    sinc: np.ndarray  # (nw, n_h): sinc(omega t / 2) at them; the chord is v t sinc
+    reach: float  # arc length beyond which held samples are not asked about
     brake_th: np.ndarray  # (nw, nb + 1): heading change along the braking manoeuvre, per omega
     brake_half: np.ndarray  # (nw, nb): half the heading change of each braking step, per omega
-    brake_chord: np.ndarray  # (K, nb): chord of each braking step
+    brake_dv: np.ndarray  # (nb,): speed lost before each braking step
+    brake_sinc: np.ndarray  # (nw, nb): sinc of each braking step's half turn, per omega
 
 
 @lru_cache(maxsize=16)
@@ -333,22 +335,17 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
     vf, wf = np.repeat(vs, ws.size), np.tile(ws, nv)  # the grid (vs[k // nw], ws[k % nw]), flattened
     n_h = dwa.horizon_steps
     t = np.arange(n_h + 1) * dt
-    # Sample k of the grid is (vs[k // nw], ws[k % nw]): what depends on omega alone is computed
-    # once per omega (the same products, so the same numbers) and repeated over the speeds.
+    # What depends on omega alone is kept per omega; :func:`_window_hits` forms the products with
+    # the speeds (v t times sinc, as rollout and _held multiply them).
     half = np.multiply.outer(ws, 0.5 * t)
-    chord = np.multiply.outer(vf, t) * np.tile(_sinc(half), (nv, 1))
-    reach = max(dwa.clearance_cap, lim.v_max**2 / (2.0 * lim.a_max))
-    steps = np.arange(n_h + 1)
-    ask = ((steps[None, :] >= 1) & ((steps[None, :] - 1) * vf[:, None] * dt <= reach))[:, 1:]
     k = np.arange(dwa.brake_steps)
-    v_tail = np.maximum(0.0, vf[:, None] - k * lim.a_max * dt)
     w_tail = np.sign(ws)[:, None] * np.maximum(0.0, np.abs(ws)[:, None] - k * lim.alpha_max * dt)
     dth = w_tail * dt
     brake_th = np.concatenate([np.zeros((ws.size, 1)), np.cumsum(dth, axis=1)], axis=1)
     geometry = _Geometry(vs, ws, vf, wf, braking_command(v0, w0, lim, dt),
-                         np.ascontiguousarray(half[:, 1:]), np.ascontiguousarray(chord[:, 1:]),
-                         None if ask.all() else ask, brake_th, 0.5 * dth,
-                         v_tail * dt * np.tile(_sinc(0.5 * dth), (nv, 1)))
+                         np.ascontiguousarray(half[:, 1:]), t[1:], np.ascontiguousarray(_sinc(half)[:, 1:]),
+                         max(dwa.clearance_cap, lim.v_max**2 / (2.0 * lim.a_max)), brake_th, 0.5 * dth,
+                         k * lim.a_max * dt, _sinc(0.5 * dth))
     for a in geometry:
         if isinstance(a, np.ndarray):
             a.setflags(write=False)
@@ -356,41 +353,42 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
 
 
 @jit
-def _window_hits(px, py, chord, cos_h, sin_h, ask, brake_chord, cos_b, sin_b, free2, required,
+def _window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_sinc, cos_b, sin_b, free2, required,
                  state, answers, gx0, gy0, cell, pts, head, nxt, bx0, by0, size, first, brake_free, x_end, y_end):
     """The window's collision tests, sample by sample, with the numbers of the numpy expressions.
 
-    Trajectory k = i * nw + j holds sample (vs[i], ws[j]). Held sample s is
-    ``(px + chord[k, s] cos_h[j, s], py + chord[k, s] sin_h[j, s])``; braking
-    sample s is ``(px, py)`` plus the running sum of ``brake_chord[k, :s+1]``
-    times the cos and sin of its angles (``numpy.cumsum``'s order). A sample
-    within ``sqrt(free2)`` of ``(px, py)`` or not asked about (``ask``, when it
-    has the held samples' shape) is free; any other is blocked if the grid's
+    Trajectory k holds ``(vf[k], ws[j])``, ``j = k % nw``. Its held sample s is at chord
+    ``c = vf[k] t[s] sinc[j, s]``, ``(px + c cos_h[j, s], py + c sin_h[j, s])``
+    (:func:`_held`), asked about only while ``s vf[k] dt <= reach``. Its braking step s has
+    chord ``max(0, vf[k] - brake_dv[s]) dt brake_sinc[j, s]`` along the angles of
+    ``cos_b``, ``sin_b``, summed in ``numpy.cumsum``'s order (:func:`rollout`). A sample
+    within ``sqrt(free2)`` of ``(px, py)`` is free; any other is blocked if the grid's
     :func:`fahp.pointmap.verdict` says so, or, where it is undecided, if
-    :func:`fahp.pointmap.closer` does. Fills ``first[k]`` (index of the first
-    blocked held sample, n if none), ``brake_free[k]`` and the braking
-    manoeuvre's end ``(x_end[k], y_end[k])``. Returns False at a non-finite sample.
+    :func:`fahp.pointmap.closer` does. Fills ``first[k]`` (index of the first blocked held
+    sample, n if none), ``brake_free[k]`` and the braking manoeuvre's end
+    ``(x_end[k], y_end[k])``. Returns False at a non-finite sample.
     """
-    n_k, n = chord.shape
-    nw = cos_h.shape[0]
-    nb = brake_chord.shape[1]
-    asked = ask.shape[0] == n_k
+    n_k = vf.shape[0]
+    nw, n = cos_h.shape
+    nb = brake_dv.shape[0]
     for k in range(n_k):
         j = k % nw
+        v = vf[k]
         first[k] = n
         for s in range(n):
-            if asked and not ask[k, s]:
-                continue
-            xs = px + chord[k, s] * cos_h[j, s]
-            ys = py + chord[k, s] * sin_h[j, s]
+            if s * v * dt > reach:
+                break
+            c = v * t[s] * sinc[j, s]
+            xs = px + c * cos_h[j, s]
+            ys = py + c * sin_h[j, s]
             if not (math.isfinite(xs) and math.isfinite(ys)):
                 return False
             dx = xs - px
             dy = ys - py
             if dx * dx + dy * dy <= free2:
                 continue
-            v = verdict(xs, ys, state, answers, gx0, gy0, cell)
-            if v == 2 or (v == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)):
+            g = verdict(xs, ys, state, answers, gx0, gy0, cell)
+            if g == 2 or (g == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)):
                 first[k] = s
                 break
         free = True
@@ -399,8 +397,9 @@ def _window_hits(px, py, chord, cos_h, sin_h, ask, brake_chord, cos_b, sin_b, fr
         xs = px
         ys = py
         for s in range(nb):
-            tx = brake_chord[k, s] * cos_b[j, s]
-            ty = brake_chord[k, s] * sin_b[j, s]
+            c = max(0.0, v - brake_dv[s]) * dt * brake_sinc[j, s]
+            tx = c * cos_b[j, s]
+            ty = c * sin_b[j, s]
             sx = tx if s == 0 else sx + tx
             sy = ty if s == 0 else sy + ty
             xs = px + sx
@@ -411,8 +410,8 @@ def _window_hits(px, py, chord, cos_h, sin_h, ask, brake_chord, cos_b, sin_b, fr
                 dx = xs - px
                 dy = ys - py
                 if dx * dx + dy * dy > free2:
-                    v = verdict(xs, ys, state, answers, gx0, gy0, cell)
-                    free = not (v == 2 or (v == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)))
+                    g = verdict(xs, ys, state, answers, gx0, gy0, cell)
+                    free = not (g == 2 or (g == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)))
         brake_free[k] = free
         x_end[k] = xs
         y_end[k] = ys
@@ -495,7 +494,7 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     # _held), and braking manoeuvres (rollout). Samples of the held
     # trajectories beyond arc length `reach` cannot change the decision: the
     # dist term saturates at clearance_cap, and admissibility needs
-    # dist >= v^2 / (2 a_max) only; those are not asked about (geo.ask).
+    # dist >= v^2 / (2 a_max) only; those are not asked about.
     # The angles depend on omega alone: their cos and sin are taken once per omega.
     ang = pose[2] + geo.half
     th_b = pose[2] + geo.brake_th
@@ -516,13 +515,12 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     k = vf.size
     first, brake_free = np.empty(k, dtype=np.int64), np.empty(k, dtype=bool)
     x_end, y_end = np.empty(k), np.empty(k)
-    no_ask = np.zeros((0, 0), dtype=bool)
-    if not _window_hits(float(pose[0]), float(pose[1]), geo.chord, np.cos(ang), np.sin(ang),
-                        no_ask if geo.ask is None else geo.ask, geo.brake_chord, np.cos(mid), np.sin(mid),
-                        (d0 - required) ** 2, required, *pmap.kernel_args(required), first, brake_free, x_end, y_end):
+    if not _window_hits(float(pose[0]), float(pose[1]), vf, dt, geo.t, geo.sinc, np.cos(ang), np.sin(ang), geo.reach,
+                        geo.brake_dv, geo.brake_sinc, np.cos(mid), np.sin(mid), (d0 - required) ** 2, required,
+                        *pmap.kernel_args(required), first, brake_free, x_end, y_end):
         raise ValueError("the pose must be finite")
     # Arc length of the last free sample before the first blocked one.
-    dist = np.where(first < geo.chord.shape[1], vf * dt * first, np.inf)
+    dist = np.where(first < geo.t.size, vf * dt * first, np.inf)
     # Eq. 5 of Fox et al. is a continuous approximation of "can stop"; on the
     # maximal-deceleration row (vs[0]) the braking manoeuvre is exactly what
     # the robot will do, so there it alone decides (otherwise the
