@@ -55,6 +55,7 @@ from typing import Any, Callable, ClassVar, Union
 import numpy as np
 
 from . import validate
+from .compiled import jit
 from .geometry import (
     check_simple_polygon,
     crossing_parity,
@@ -1070,15 +1071,94 @@ _TOUCH = 1e-6
 _CULL = 1e-9
 
 
+@jit
+def _fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
+    """``out[i]``: distance of the segment (px, py) -> Q[i] to the edges and circles given, as
+    :func:`_fan_clearance` computes it (values above ``cap`` may be inf).
+
+    Per edge: from the segment's end to the edge, and from the edge's two ends to the segment;
+    per circle: from its centre to the segment less r (>= 0); then at least ``f_min`` (the start
+    to the nearest edge), and 0 where the segment properly crosses an edge. ``hypot`` is taken
+    only where the squared distance is within ``((r + cap)(1 + _CULL))**2``. The operations are
+    numpy's, one by one (``np.clip``'s ``max`` then ``min``).
+    """
+    grow = 1.0 + _CULL
+    lim = cap * grow
+    lim2 = lim * lim
+    m = ax.shape[0]
+    for i in range(Q.shape[0]):
+        dx = Q[i, 0] - px
+        dy = Q[i, 1] - py
+        ee_d = dx * dx + dy * dy
+        qx = px + dx
+        qy = py + dy
+        best = math.inf
+        cross = False
+        # An edge or circle whose box is farther than its limit from the segment's box gives no
+        # distance within the limit and no crossing: skipped (the slack covers round-off).
+        lo_x, hi_x = min(px, qx), max(px, qx)
+        lo_y, hi_y = min(py, qy), max(py, qy)
+        slack = _CULL * (1.0 + abs(px) + abs(py) + abs(dx) + abs(dy) + lim)
+        for e in range(m):
+            gap = max(min(ax[e], ax[e] + ex[e]) - hi_x, lo_x - max(ax[e], ax[e] + ex[e]),
+                      min(ay[e], ay[e] + ey[e]) - hi_y, lo_y - max(ay[e], ay[e] + ey[e]))
+            if gap > lim + slack:
+                continue
+            wax = qx - ax[e]
+            way = qy - ay[e]
+            t = (wax * ex[e] + way * ey[e]) / ee_e[e]
+            t = t if t > 0.0 else 0.0
+            t = t if t < 1.0 else 1.0
+            ux = wax - t * ex[e]
+            uy = way - t * ey[e]
+            if ux * ux + uy * uy <= lim2:
+                best = min(best, math.hypot(ux, uy))
+            wx0 = ax[e] - px
+            wy0 = ay[e] - py
+            wx1 = (ax[e] + ex[e]) - px
+            wy1 = (ay[e] + ey[e]) - py
+            for wx, wy in ((wx0, wy0), (wx1, wy1)):
+                s = (wx * dx + wy * dy) / ee_d
+                s = s if s > 0.0 else 0.0
+                s = s if s < 1.0 else 1.0
+                ux = wx - s * dx
+                uy = wy - s * dy
+                if ux * ux + uy * uy <= lim2:
+                    best = min(best, math.hypot(ux, uy))
+            if not cross:
+                o1 = ex[e] * (py - ay[e]) - ey[e] * (px - ax[e])
+                o2 = ex[e] * way - ey[e] * wax
+                o3 = dx * wy0 - dy * wx0
+                o4 = dx * wy1 - dy * wx1
+                cross = o1 * o2 < 0 and o3 * o4 < 0
+        for c in range(cx.shape[0]):
+            gap = max(cx[c] - hi_x, lo_x - cx[c], cy[c] - hi_y, lo_y - cy[c])
+            if gap > (cr[c] + cap) * grow + slack:
+                continue
+            wx = cx[c] - px
+            wy = cy[c] - py
+            s = (wx * dx + wy * dy) / ee_d
+            s = s if s > 0.0 else 0.0
+            s = s if s < 1.0 else 1.0
+            ux = wx - s * dx
+            uy = wy - s * dy
+            lc = (cr[c] + cap) * grow
+            if ux * ux + uy * uy <= lc * lc:
+                h = math.hypot(ux, uy) - cr[c]
+                best = min(best, h if h > 0.0 else 0.0)
+        if m:
+            best = min(best, f_min)
+        out[i] = 0.0 if cross else best
+
+
 def _fan_clearance(world: World, p: np.ndarray, Q: np.ndarray, cap: float, keep) -> np.ndarray:
     """``min(distance, cap)`` of segments p->Q[i] with one start ``p``: :func:`_segments_clearance`, bit for bit.
 
     The same pairwise values (the same arithmetic on the same operands as
-    ``geometry.segment_distance``), on fewer pairs and with fewer calls: an
-    edge or circle farther from ``p`` than the longest segment plus ``cap``
-    is skipped, the distances from edge ends and circle centres to the
-    segments are one array, and ``hypot`` (the costly call) is taken only
-    where the squared distance can be below ``cap``. A skipped value exceeds
+    ``geometry.segment_distance``), on fewer pairs and in one compiled loop
+    (:func:`_fan_pairs`): an edge or circle farther from ``p`` than the
+    longest segment plus ``cap`` is skipped, and ``hypot`` (the costly call)
+    is taken only where the squared distance can be below ``cap``. A skipped value exceeds
     ``cap``, so ``min(distance, cap)`` is unchanged. The endpoint tests run
     only where a segment comes within :data:`_TOUCH` of a surface: otherwise
     its end lies outside every obstacle, as ``p`` does.
@@ -1108,28 +1188,9 @@ def _fan_clearance(world: World, p: np.ndarray, Q: np.ndarray, cap: float, keep)
         c = c[(c[:, 0] - px) ** 2 + (c[:, 1] - py) ** 2 <= (reach + c[:, 2]) ** 2]
     if m + len(c) == 0:
         return np.full(n, cap)
-    # Segment end -> edge (N, m).
-    wax, way = (px + dx) - ax, (py + dy) - ay
-    t = np.clip((wax * ex + way * ey) / ee_e[near], 0.0, 1.0)
-    # Edge starts, edge ends and circle centres -> segment (N, 2m + k).
-    wx, wy = np.concatenate((ax, ax + ex, c[:, 0])) - px, np.concatenate((ay, ay + ey, c[:, 1])) - py
-    s = np.clip((wx * dx + wy * dy) / ee_d, 0.0, 1.0)
-    ux = np.concatenate((wax - t * ex, wx - s * dx), axis=1)
-    uy = np.concatenate((way - t * ey, wy - s * dy), axis=1)
-    lim = np.concatenate((np.zeros(3 * m), c[:, 2]))  # circles are solid: the distance less r, >= 0
-    small = ux * ux + uy * uy <= ((lim + cap) * (1 + _CULL)) ** 2
-    h = np.full(ux.shape, np.inf)
-    h[small] = np.hypot(ux[small], uy[small])
-    if len(c):
-        h = np.maximum(h - lim, 0.0)
-    dist = h.min(axis=1)
-    if m:
-        dist = np.minimum(dist, f[near].min())
-        # geometry.proper_crossings on the same differences: 0 where a segment crosses an edge.
-        o1 = ex * (py - ay) - ey * (px - ax)
-        o34 = dx * wy[: 2 * m] - dy * wx[: 2 * m]
-        crossing = (o1 * (ex * way - ey * wax) < 0) & (o34[:, :m] * o34[:, m:] < 0)
-        dist[crossing.any(axis=1)] = 0.0
+    dist = np.empty(n)
+    _fan_pairs(px, py, np.ascontiguousarray(Q, dtype=float), ax, ay, ex, ey, ee_e[near],
+               float(f[near].min()) if m else math.inf, c[:, 0].copy(), c[:, 1].copy(), c[:, 2].copy(), cap, dist)
     touch = np.flatnonzero(dist <= _TOUCH)
     if touch.size:
         q = Q[touch]

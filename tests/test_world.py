@@ -722,6 +722,25 @@ def test_segments_clearance_cap_agrees_with_the_uncapped_distance():
         segments_clearance(w, P, Q, cap=-1)
 
 
+def test_fan_clearance_is_the_general_path_bit_for_bit():
+    # The feasibility check's fan (one start, many ends) runs a compiled loop that skips far edges and
+    # circles; it must give the general path's numbers exactly, wherever the start is (inside obstacles,
+    # outside the bounds, in the open) and whatever the cap.
+    from fahp.factory import load_cluttered_factory
+    from fahp.world import segments_clearance
+
+    w = load_cluttered_factory()
+    rng = np.random.default_rng(12)
+    for trial in range(60):
+        p = rng.uniform(np.array(w.bounds[:2]) - 1, np.array(w.bounds[2:]) + 1)
+        ang = rng.uniform(-np.pi, np.pi, 200)
+        Q = p + rng.choice([2.0, 0.7]) * np.column_stack([np.cos(ang), np.sin(ang)])
+        cap = float(rng.choice([0.0, 0.3, 0.6000006, 2.5]))
+        fan = segments_clearance(w, np.broadcast_to(p, Q.shape), Q, cap=cap)
+        general = segments_clearance(w, np.broadcast_to(p, Q.shape), Q)  # uncapped: every edge, no fan loop
+        np.testing.assert_array_equal(fan, np.minimum(general, cap))
+
+
 @pytest.mark.parametrize("ob, name", [({"rect": [20, 20, 1, 1]}, "rect"), ({"circle": [20, 5, 1]}, "circle"),
                                       ({"circle": [10.8, 10.8, 1]}, "circle"),  # its box overlaps the corner, it does not
                                       ({"polygon": [[-5, 1], [-4, 1], [-4, 2]]}, "polygon")])
