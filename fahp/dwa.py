@@ -503,15 +503,16 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
 
     required = radius + dwa.margin
     pmap = points if isinstance(points, PointMap) else PointMap.from_points(points)
-    # The robot's own clearance: a lower bound d0 (exact if cheap to know).
-    d0 = required if pmap.verdict(pose[0], pose[1], required) == 0 else float(pmap.distance(pose[None, :2])[0])
+    # The robot's own clearance d0, exact up to the farthest any sample gets from the robot (then
+    # that distance): every sample within d0 - required of the robot is free (1-Lipschitz).
+    bound = geo.reach + lim.v_max * dt + required
+    d0 = min(float(pmap.distance(pose[None, :2], bound)[0]), bound)
     if d0 < required:
         # A newly seen point is already within the margin: demand only that
         # the robot gets no closer to the points than it is now.
         required = d0
-    # Each trajectory's first blocked sample (exact; the grid settles most samples), with the
-    # distance function's 1-Lipschitz bound from the robot's position settling every sample of a
-    # turn on the spot. Column j of `first` is sample j + 1.
+    # Each trajectory's first blocked sample (exact; the Lipschitz ball and then the grid settle
+    # most samples). Column j of `first` is sample j + 1.
     k = vf.size
     first, brake_free = np.empty(k, dtype=np.int64), np.empty(k, dtype=bool)
     x_end, y_end = np.empty(k), np.empty(k)
