@@ -144,6 +144,7 @@ def _dwa_rows(world, pose, repeat):
 
 
 def machine() -> list[dict]:
+    import numba
     import scipy
 
     cpu = platform.processor() or platform.machine()
@@ -153,7 +154,7 @@ def machine() -> list[dict]:
     except OSError:
         pass
     info = {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__,
-            "scipy": scipy.__version__, "fahp": fahp.__version__, "os": f"{platform.system()} {platform.release()}"}
+            "scipy": scipy.__version__, "numba": numba.__version__, "fahp": fahp.__version__, "os": f"{platform.system()} {platform.release()}"}
     return [{"quantity": f"machine: {k}", "value": "", "unit": "", "n": "", "note": v, "target": "", "met": ""}
             for k, v in info.items()]
 

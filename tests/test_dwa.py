@@ -26,6 +26,7 @@ from fahp.metrics import min_clearance
 from fahp.result import NavigationResult
 from fahp.unicycle import UnicycleLimits
 from fahp.world import Circle, CollisionError, Rect, Robot, World, clearance
+from pointsets import brute_distance, wall_points
 
 LIM = UnicycleLimits()
 ROBOT = Robot(0.3, 2.0)
@@ -55,19 +56,6 @@ def single_run():
 @pytest.fixture(scope="module")
 def dead_run():
     return simulate_dwa(DEAD_END, DWA(stall_time=4.0))
-
-
-def wall_points(x, y0=-2.0, y1=2.0, step=0.01):
-    y = np.arange(y0, y1 + 1e-12, step)
-    return np.column_stack([np.full_like(y, x), y])
-
-
-def brute_distance(points, xy):
-    points = np.asarray(points, dtype=float).reshape(-1, 2)
-    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-    if len(points) == 0:
-        return np.full(len(xy), np.inf)
-    return np.sqrt(((xy[:, None, :] - points[None]) ** 2).sum(-1)).min(axis=1)
 
 
 def assert_limits(tr, lim=LIM, dt=0.1):

@@ -11,19 +11,7 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 from fahp.pointmap import PointMap
-
-
-def wall_points(x, y0=-2.0, y1=2.0, step=0.01):
-    y = np.arange(y0, y1 + 1e-12, step)
-    return np.column_stack([np.full_like(y, x), y])
-
-
-def brute_distance(points, xy):
-    points = np.asarray(points, dtype=float).reshape(-1, 2)
-    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-    if len(points) == 0:
-        return np.full(len(xy), np.inf)
-    return np.sqrt(((xy[:, None, :] - points[None]) ** 2).sum(-1)).min(axis=1)
+from pointsets import brute_distance, wall_points
 
 
 def tree_blocked(points, xy, required):
