@@ -16,6 +16,7 @@ from functools import cached_property
 import numpy as np
 
 from . import validate
+from .compiled import jit
 from .world import World, clearance, point_obstacle
 
 __all__ = ["LRF", "beam_angles", "candidates", "scan"]
@@ -166,6 +167,45 @@ def _check_pose_free(world: World, x: float, y: float) -> None:
         raise ValueError(f"the pose ({x:g}, {y:g}) is {where}; cannot scan from there")
 
 
+@jit
+def _segment_hits(ux, uy, ex, ey, wx, wy, ct, length, t_min, out):
+    """``out[b]``: the nearest hit of beam b on the given segments (robot frame), as :func:`_cast_segments`.
+
+    Per (segment, beam) numpy's operations one by one; the nearest, then
+    ``maximum(t, 0)``.
+    """
+    for b in range(ux.shape[0]):
+        best = math.inf
+        for k in range(ex.shape[0]):
+            denom = ux[b] * ey[k] - uy[b] * ex[k]
+            if not denom < -_PARALLEL_TOL * length[k]:
+                continue
+            cs = wx[k] * uy[b] - wy[k] * ux[b]
+            if not (cs <= -_S_TOL * denom and cs >= (1 + _S_TOL) * denom):
+                continue
+            t = ct[k] / denom
+            if not t < t_min and not best <= t:
+                best = t
+        out[b] = best if best > 0.0 else 0.0  # numpy's maximum(t, 0): +0.0 for either zero
+
+
+@jit
+def _circle_hits(ux, uy, fx, fy, r, dist_c, t_floor, out):
+    """``out[b]``: the nearest entry of beam b into the given circles (robot frame), as :func:`_cast_circles`."""
+    for b in range(ux.shape[0]):
+        best = math.inf
+        for k in range(fx.shape[0]):
+            bb = ux[b] * fx[k] + uy[b] * fy[k]
+            cc = (dist_c[k] - r[k]) * (dist_c[k] + r[k])
+            disc = bb * bb - cc
+            ok = disc >= -1e-12 * r[k] * r[k]
+            sq = math.sqrt(disc if disc >= 0.0 else 0.0)
+            t1 = cc / (sq - bb) if bb < 0 else -bb - sq
+            if ok and t1 >= t_floor and not best <= t1:
+                best = t1
+        out[b] = best if best > 0.0 else 0.0  # numpy's maximum(t, 0): +0.0 for either zero
+
+
 def _cast_segments(
     world: World, x: float, y: float, heading: float, ux: np.ndarray, uy: np.ndarray, rs: float, t_min: float
 ) -> np.ndarray:
@@ -206,24 +246,16 @@ def _cast_segments(
     # beams into the world frame (cross products are rotation invariant).
     c, s = math.cos(heading), math.sin(heading)
     ex, ey = e[keep, 0], e[keep, 1]
-    ex, ey = (c * ex + s * ey)[:, None], (c * ey - s * ex)[:, None]
     wx, wy = wx[keep], wy[keep]
-    wx, wy = (c * wx + s * wy)[:, None], (c * wy - s * wx)[:, None]
-    ct, length = ct[keep, None], length[keep, None]
+    ct, length = ct[keep], length[keep]
     # o + t d = a + s e  =>  t = cross(w, e) / cross(d, e),  s = cross(w, d) / cross(d, e).
-    # Arrays are (segments, beams) so the final reduction runs over rows.
-    denom = ux * ey - uy * ex
-    cs = wx * uy - wy * ux
     # Entering through the obstacle (left) side means cross(d, e) < 0, and
     # then s in [0, 1] is equivalent to denom <= cs <= 0 (with a little slack
     # so a beam aimed exactly at a corner cannot slip between two edges).
-    hit = denom < -_PARALLEL_TOL * length
-    hit &= cs <= -_S_TOL * denom
-    hit &= cs >= (1 + _S_TOL) * denom
-    t = np.divide(ct, denom, out=np.full(denom.shape, np.inf), where=hit)
-    if t_min > -np.inf:
-        t[t < t_min] = np.inf
-    return np.maximum(t.min(axis=0), 0.0)
+    out = np.empty(ux.shape)
+    _segment_hits(ux, uy, c * ex + s * ey, c * ey - s * ex, c * wx + s * wy, c * wy - s * wx, ct, length,
+                  float(t_min), out)
+    return out
 
 
 def _cast_circles(
@@ -256,21 +288,12 @@ def _cast_circles(
         return np.full(ux.shape, np.inf)
     c, s = math.cos(heading), math.sin(heading)
     fx, fy = fx[keep], fy[keep]
-    fx, fy = (c * fx + s * fy)[:, None], (c * fy - s * fx)[:, None]
-    r, dist_c = r[keep, None], dist_c[keep, None]
-    # |o + t d - c|^2 = r^2  =>  t^2 + 2 b t + cc = 0, one row per circle.
-    b = ux * fx + uy * fy
-    cc = (dist_c - r) * (dist_c + r)
-    disc = b * b - cc
-    # A tangent ray has disc = 0 up to rounding; count it as touching.
-    ok = disc >= -1e-12 * r * r
-    sq = np.sqrt(np.maximum(disc, 0.0))
-    # Entry root without cancellation: t1 = cc / (sq - b) when b < 0; when
+    # |o + t d - c|^2 = r^2  =>  t^2 + 2 b t + cc = 0; a tangent ray has disc = 0 up to rounding
+    # and counts as touching. Entry root without cancellation: t1 = cc / (sq - b) when b < 0; when
     # b >= 0 the circle is behind (or the robot sits on it) and t1 = -b - sq <= 0.
-    t1 = np.divide(cc, sq - b, out=-b - sq, where=b < 0)
-    ok &= t1 >= max(-_INSIDE_TOL, t_min)
-    t = np.where(ok, t1, np.inf)
-    return np.maximum(t.min(axis=0), 0.0)
+    out = np.empty(ux.shape)
+    _circle_hits(ux, uy, c * fx + s * fy, c * fy - s * fx, r[keep], dist_c[keep], max(-_INSIDE_TOL, t_min), out)
+    return out
 
 
 def scan(world: World, pose, lrf: LRF = LRF(), sensor_range: float | None = None) -> np.ndarray:
