@@ -129,6 +129,46 @@ def _blocked(xy, required, state, answers, gx0, gy0, cell, pts, head, nxt, bx0, 
         out[i] = v == 2 or (v == 1 and closer(x, y, required, pts, head, nxt, bx0, by0, size))
 
 
+_EMPTY = np.iinfo(np.int64).min  #: an empty slot of the key table
+
+
+@_jit
+def _fresh(table, keys, fresh):
+    """Insert ``keys`` into the open-addressing ``table``; ``fresh[i]``: whether key i was new.
+
+    A key already in the table, or earlier in ``keys``, is not fresh. Returns the number inserted.
+    """
+    mask = table.shape[0] - 1
+    added = 0
+    for i in range(keys.shape[0]):
+        k = keys[i]
+        h = (k * -7046029254386353131) & mask  # Fibonacci-style hashing of the cell key
+        while table[h] != _EMPTY and table[h] != k:
+            h = (h + 1) & mask
+        fresh[i] = table[h] == _EMPTY
+        if fresh[i]:
+            table[h] = k
+            added += 1
+    return added
+
+
+@_jit
+def _stamp(ij, has_point, state, outer, inner):
+    """Mark the grid cells ``ij`` (K, 2) as holding points and raise the states round each new one:
+    1 (undecided) over the ``outer`` offsets, 2 (blocked) over the ``inner`` ones."""
+    n0, n1 = state.shape
+    for k in range(ij.shape[0]):
+        i, j = ij[k, 0], ij[k, 1]
+        if has_point[i, j]:
+            continue
+        has_point[i, j] = True
+        for offsets, value in ((outer, 1), (inner, 2)):
+            for m in range(offsets.shape[0]):
+                a, b = i + offsets[m, 0], j + offsets[m, 1]
+                if 0 <= a < n0 and 0 <= b < n1 and state[a, b] < value:
+                    state[a, b] = value
+
+
 #: The kernels' grid arguments of a map without a grid.
 _NO_GRID = (np.zeros((1, 1), dtype=np.uint8), False, 0.0, 0.0, 1.0)
 
@@ -195,10 +235,8 @@ class PointMap:
         r = self.cell * np.hypot(oi, oj)
         self._outer_off = np.column_stack([oi[r < self.clearance + slack], oj[r < self.clearance + slack]])
         self._inner_off = np.column_stack([oi[r < self.clearance - slack], oj[r < self.clearance - slack]])
-        self._outer_flat = self._outer_off[:, 0] * self.shape[1] + self._outer_off[:, 1]
-        self._inner_flat = self._inner_off[:, 0] * self.shape[1] + self._inner_off[:, 1]
-        self._stamp_reach = int(np.abs(self._outer_off).max())  # cells a stamp reaches from its centre
-        self._keys: set[int] = set()
+        self._table = np.full(1024, _EMPTY, dtype=np.int64)  # the 1 cm cells holding a kept point
+        self._n_keys = 0
         self._init_buckets(self.origin, self.origin + self.cell * (np.array(self.shape) - 1))
 
     def _init_buckets(self, lo, hi) -> None:
@@ -246,33 +284,22 @@ class PointMap:
             raise ValueError("points must be finite and lie within the map's bounds")
         cells = np.floor(pts / self.KEEP_CELL).astype(np.int64)
         key = cells[:, 0] * 4_294_967_296 + cells[:, 1]
-        key, first = np.unique(key, return_index=True)
-        fresh = np.fromiter((k not in self._keys for k in key.tolist()), bool, key.size)
+        if 2 * (self._n_keys + len(key)) > len(self._table):
+            self._grow_table(self._n_keys + len(key))
+        fresh = np.empty(len(key), dtype=bool)
+        self._n_keys += _fresh(self._table, key, fresh)
         if not fresh.any():
             return
-        self._keys.update(key[fresh].tolist())
-        new = pts[np.sort(first[fresh])]
+        new = pts[fresh]  # the first point of each new cell, in the order given
         self._store(new)
-        ij = np.floor((new - self.origin) / self.cell).astype(np.int64)
-        flat = np.unique(ij[:, 0] * self.shape[1] + ij[:, 1])
-        flat = flat[~self._has_point.ravel()[flat]]
-        if flat.size == 0:
-            return
-        self._has_point.ravel()[flat] = True
-        ij = np.column_stack(np.divmod(flat, self.shape[1]))
-        state = self._state
-        reach = self._stamp_reach
-        if ij.min() >= reach and (ij.max(axis=0) < np.array(self.shape) - reach).all():
-            # Every stamp lies inside the grid: offset the flat indices directly.
-            for value, off in ((1, self._outer_flat), (2, self._inner_flat)):
-                s = (flat[:, None] + off[None]).ravel()
-                state.ravel()[s] = np.maximum(state.ravel()[s], value)
-            return
-        for value, off in ((1, self._outer_off), (2, self._inner_off)):
-            s = (ij[:, None, :] + off[None]).reshape(-1, 2)
-            s = s[(s[:, 0] >= 0) & (s[:, 0] < self.shape[0]) & (s[:, 1] >= 0) & (s[:, 1] < self.shape[1])]
-            s = s[:, 0] * self.shape[1] + s[:, 1]
-            state.ravel()[s] = np.maximum(state.ravel()[s], value)
+        _stamp(np.floor((new - self.origin) / self.cell).astype(np.int64), self._has_point, self._state,
+               self._outer_off, self._inner_off)
+
+    def _grow_table(self, n: int) -> None:
+        """A key table for at least ``n`` keys at most half full, holding the keys so far."""
+        old = self._table[self._table != _EMPTY]
+        self._table = np.full(1 << max(10, int(2 * n).bit_length()), _EMPTY, dtype=np.int64)
+        self._n_keys = _fresh(self._table, old, np.empty(len(old), dtype=bool))
 
     def distance(self, xy, bound: float = np.inf) -> np.ndarray:
         """Exact distance from each position (N, 2) to the nearest kept point.

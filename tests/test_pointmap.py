@@ -139,3 +139,22 @@ def test_points_view_is_read_only_and_grows_with_the_storage():
     with pytest.raises(ValueError):
         pts[0, 0] = 1.0
     assert pm.distance([[10.2, 15.0]], 0.35)[0] == pytest.approx(0.2)
+
+
+def test_the_first_point_of_each_1cm_cell_is_kept_in_order():
+    # Across batches and through the key table's growth (thousands of cells), a point is kept iff no
+    # earlier point, in this batch or a previous one, fell in its 1 cm cell.
+    rng = np.random.default_rng(21)
+    pm = PointMap((0, 0, 3, 3), 0.35)
+    seen, want = set(), []
+    for batch in range(6):
+        pts = rng.uniform(0.0, 3.0, (1500, 2)).round(2) + rng.uniform(0, 0.004, (1500, 2))
+        pm.add(pts)
+        for p in pts:
+            key = (math.floor(p[0] / 0.01), math.floor(p[1] / 0.01))
+            if key not in seen:
+                seen.add(key)
+                want.append(p)
+    assert np.array_equal(pm.points, np.array(want))
+    # The grid now holds every kept point's cell: a position on a kept point is blocked.
+    assert pm.blocked(pm.points[::50], 0.35).all()
