@@ -599,9 +599,31 @@ class DWATrace(NavigationResult):
 
 
 def _executed_arc(pose: np.ndarray, v: float, w: float, dt: float) -> np.ndarray:
-    """The arc of one step, sampled at ``_CHECK_SUBSTEPS`` sub-steps (exact), shape (n + 1, 3)."""
+    """The arc of one step, sampled at ``_CHECK_SUBSTEPS`` sub-steps (exact), shape (n + 1, 3).
+
+    :func:`rollout` of ``(v, w)`` held over the n sub-steps, its operations on scalars: the
+    running sums in order, sin and cos by numpy on arrays of the n sub-steps, as there.
+    """
     n = _CHECK_SUBSTEPS
-    return rollout(pose, np.full((1, n), v), np.full((1, n), w), dt / n)[0]
+    h = dt / n
+    dth = w * h
+    half = 0.5 * dth
+    chord = v * h * _sinc(np.full(n, half))
+    x0, y0, th0 = float(pose[0]), float(pose[1]), float(pose[2])
+    turned = [0.0]
+    for i in range(n):
+        turned.append(dth if i == 0 else turned[-1] + dth)
+    th = [th0 + c for c in turned]
+    mid = np.array(th[:n]) + half
+    out = np.empty((n + 1, 3))
+    out[:, 2] = th
+    for col, start, step in ((0, x0, chord * np.cos(mid)), (1, y0, chord * np.sin(mid))):
+        total = 0.0
+        out[0, col] = start + 0.0
+        for i in range(n):
+            total = step[i] if i == 0 else total + step[i]
+            out[i + 1, col] = start + total
+    return out
 
 
 def simulate_dwa(world: World, dwa: DWA = DWA(), lrf: LRF = LRF(), *, sense=None, progress=None,

@@ -484,3 +484,15 @@ def test_start_within_tolerance_is_reached():
 
 
 # ---------------------------------------------------------------------------
+
+
+def test_executed_arc_is_rollout_bit_for_bit():
+    # The executed step's arc is computed on scalars for speed; it must be rollout's, to the bit.
+    rng = np.random.default_rng(4)
+    for _ in range(500):
+        pose = np.array([rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-np.pi, np.pi)])
+        v = float(rng.choice([0.0, rng.uniform(0, 0.5)]))
+        w = float(rng.choice([0.0, -0.0, rng.uniform(-1.5, 1.5)]))
+        n = dwa_mod._CHECK_SUBSTEPS
+        want = rollout(pose, np.full((1, n), v), np.full((1, n), w), 0.1 / n)[0]
+        assert np.array_equal(dwa_mod._executed_arc(pose, v, w, 0.1).view(np.int64), want.view(np.int64))
