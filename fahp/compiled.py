@@ -5,7 +5,10 @@ reassociation and no fused multiply-add, so every floating-point operation is
 the one written, in the order written, and a compiled loop gives the bits of
 the numpy (or scipy) expression it replaces. Compiled code is cached next to
 the module (``__pycache__``), so a process after the first loads it in
-milliseconds. Used by :mod:`fahp.pointmap` and :mod:`fahp.dwa`.
+milliseconds. numba's cache notices changes to the compiled function's own
+file only, so a compiled function calls compiled functions of its own module
+only. Used by :mod:`fahp.pointmap`, :mod:`fahp.dwa`, :mod:`fahp.world` and
+:mod:`fahp.lrf`.
 """
 
 from __future__ import annotations

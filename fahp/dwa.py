@@ -29,7 +29,7 @@ import numpy as np
 from .compiled import jit
 from .geometry import wrap_angle
 from .lrf import LRF, scan
-from .pointmap import PointMap, closer, verdict
+from .pointmap import PointMap, window_hits
 from .result import NavigationResult
 from . import validate
 from .unicycle import UnicycleLimits
@@ -335,7 +335,7 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
     vf, wf = np.repeat(vs, ws.size), np.tile(ws, nv)  # the grid (vs[k // nw], ws[k % nw]), flattened
     n_h = dwa.horizon_steps
     t = np.arange(n_h + 1) * dt
-    # What depends on omega alone is kept per omega; :func:`_window_hits` forms the products with
+    # What depends on omega alone is kept per omega; :func:`fahp.pointmap.window_hits` forms the products with
     # the speeds (v t times sinc, as rollout and _held multiply them).
     half = np.multiply.outer(ws, 0.5 * t)
     k = np.arange(dwa.brake_steps)
@@ -350,72 +350,6 @@ def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: floa
         if isinstance(a, np.ndarray):
             a.setflags(write=False)
     return geometry
-
-
-@jit
-def _window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_sinc, cos_b, sin_b, free2, required,
-                 state, answers, gx0, gy0, cell, pts, head, nxt, bx0, by0, size, first, brake_free, x_end, y_end):
-    """The window's collision tests, sample by sample, with the numbers of the numpy expressions.
-
-    Trajectory k holds ``(vf[k], ws[j])``, ``j = k % nw``. Its held sample s is at chord
-    ``c = vf[k] t[s] sinc[j, s]``, ``(px + c cos_h[j, s], py + c sin_h[j, s])``
-    (:func:`_held`), asked about only while ``s vf[k] dt <= reach``. Its braking step s has
-    chord ``max(0, vf[k] - brake_dv[s]) dt brake_sinc[j, s]`` along the angles of
-    ``cos_b``, ``sin_b``, summed in ``numpy.cumsum``'s order (:func:`rollout`). A sample
-    within ``sqrt(free2)`` of ``(px, py)`` is free; any other is blocked if the grid's
-    :func:`fahp.pointmap.verdict` says so, or, where it is undecided, if
-    :func:`fahp.pointmap.closer` does. Fills ``first[k]`` (index of the first blocked held
-    sample, n if none), ``brake_free[k]`` and the braking manoeuvre's end
-    ``(x_end[k], y_end[k])``. Returns False at a non-finite sample.
-    """
-    n_k = vf.shape[0]
-    nw, n = cos_h.shape
-    nb = brake_dv.shape[0]
-    for k in range(n_k):
-        j = k % nw
-        v = vf[k]
-        first[k] = n
-        for s in range(n):
-            if s * v * dt > reach:
-                break
-            c = v * t[s] * sinc[j, s]
-            xs = px + c * cos_h[j, s]
-            ys = py + c * sin_h[j, s]
-            if not (math.isfinite(xs) and math.isfinite(ys)):
-                return False
-            dx = xs - px
-            dy = ys - py
-            if dx * dx + dy * dy <= free2:
-                continue
-            g = verdict(xs, ys, state, answers, gx0, gy0, cell)
-            if g == 2 or (g == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)):
-                first[k] = s
-                break
-        free = True
-        sx = 0.0
-        sy = 0.0
-        xs = px
-        ys = py
-        for s in range(nb):
-            c = max(0.0, v - brake_dv[s]) * dt * brake_sinc[j, s]
-            tx = c * cos_b[j, s]
-            ty = c * sin_b[j, s]
-            sx = tx if s == 0 else sx + tx
-            sy = ty if s == 0 else sy + ty
-            xs = px + sx
-            ys = py + sy
-            if free:
-                if not (math.isfinite(xs) and math.isfinite(ys)):
-                    return False
-                dx = xs - px
-                dy = ys - py
-                if dx * dx + dy * dy > free2:
-                    g = verdict(xs, ys, state, answers, gx0, gy0, cell)
-                    free = not (g == 2 or (g == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)))
-        brake_free[k] = free
-        x_end[k] = xs
-        y_end[k] = ys
-    return True
 
 
 # ---------------------------------------------------------------------------
@@ -516,7 +450,7 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     k = vf.size
     first, brake_free = np.empty(k, dtype=np.int64), np.empty(k, dtype=bool)
     x_end, y_end = np.empty(k), np.empty(k)
-    if not _window_hits(float(pose[0]), float(pose[1]), vf, dt, geo.t, geo.sinc, np.cos(ang), np.sin(ang), geo.reach,
+    if not window_hits(float(pose[0]), float(pose[1]), vf, dt, geo.t, geo.sinc, np.cos(ang), np.sin(ang), geo.reach,
                         geo.brake_dv, geo.brake_sinc, np.cos(mid), np.sin(mid), (d0 - required) ** 2, required,
                         *pmap.kernel_args(required), first, brake_free, x_end, y_end):
         raise ValueError("the pose must be finite")

@@ -23,7 +23,7 @@ from scipy.spatial import cKDTree
 from .compiled import inline as _inline
 from .compiled import jit as _jit
 
-__all__ = ["PointMap", "verdict", "closer"]
+__all__ = ["PointMap", "verdict", "closer", "window_hits"]
 
 
 @_jit
@@ -39,13 +39,17 @@ def _link(head, nxt, pts, start, stop, x0, y0, size):
 
 @_inline
 def _span(lo, hi, origin, size, n):
-    """Bucket indices ``i0..i1`` covering ``[lo, hi]`` (i1 < i0 if none)."""
+    """Bucket indices ``i0..i1`` holding every point filed (by :func:`_link`) between ``lo`` and ``hi``.
+
+    The same clamped ``int((p - origin) / size)`` as the filing, so a point on the far edge,
+    filed in bucket ``n - 1``, is found; empty (i1 < i0) only below the first bucket.
+    """
     a = (lo - origin) / size
     b = (hi - origin) / size
-    if b < 0.0 or a >= n:
+    if not b >= 0.0:
         return 0, -1
-    i0 = int(a) if a > 0.0 else 0
-    i1 = int(b) if b < n - 1 else n - 1
+    i0 = 0 if not a > 0.0 else (n - 1 if a >= n - 1 else int(a))
+    i1 = n - 1 if b >= n - 1 else int(b)
     return i0, i1
 
 
@@ -133,16 +137,23 @@ _EMPTY = np.iinfo(np.int64).min  #: an empty slot of the key table
 
 
 @_jit
-def _fresh(table, keys, fresh):
+def _fresh(table, keys, fresh, sentinel_seen):
     """Insert ``keys`` into the open-addressing ``table``; ``fresh[i]``: whether key i was new.
 
-    A key already in the table, or earlier in ``keys``, is not fresh. Returns the number inserted.
+    A key already in the table, or earlier in ``keys``, is not fresh. The key equal to the
+    empty-slot marker is remembered in ``sentinel_seen[0]`` instead. Returns the number inserted.
     """
     mask = table.shape[0] - 1
     added = 0
     for i in range(keys.shape[0]):
         k = keys[i]
-        h = (k * -7046029254386353131) & mask  # Fibonacci-style hashing of the cell key
+        if k == _EMPTY:
+            fresh[i] = not sentinel_seen[0]
+            sentinel_seen[0] = True
+            continue
+        h = k ^ (k >> 29)  # mix the high bits (the x cell) into the low ones before hashing
+        h = h * -7046029254386353131
+        h = (h ^ (h >> 32)) & mask
         while table[h] != _EMPTY and table[h] != k:
             h = (h + 1) & mask
         fresh[i] = table[h] == _EMPTY
@@ -167,6 +178,73 @@ def _stamp(ij, has_point, state, outer, inner):
                 a, b = i + offsets[m, 0], j + offsets[m, 1]
                 if 0 <= a < n0 and 0 <= b < n1 and state[a, b] < value:
                     state[a, b] = value
+
+
+@_jit
+def window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_sinc, cos_b, sin_b, free2, required,
+                 state, answers, gx0, gy0, cell, pts, head, nxt, bx0, by0, size, first, brake_free, x_end, y_end):
+    """The DWA window's collision tests (:func:`fahp.dwa.evaluate_window`), sample by sample, with the
+    numbers of the numpy expressions they replace.
+
+    Trajectory k holds ``(vf[k], ws[j])``, ``j = k % nw``. Its held sample s is at chord
+    ``c = vf[k] t[s] sinc[j, s]``, ``(px + c cos_h[j, s], py + c sin_h[j, s])``
+    (``fahp.dwa._held``), asked about only while ``s vf[k] dt <= reach``. Its braking step s has
+    chord ``max(0, vf[k] - brake_dv[s]) dt brake_sinc[j, s]`` along the angles of
+    ``cos_b``, ``sin_b``, summed in ``numpy.cumsum``'s order (:func:`fahp.dwa.rollout`). A sample
+    within ``sqrt(free2)`` of ``(px, py)`` is free; any other is blocked if the grid's
+    :func:`verdict` says so, or, where it is undecided, if :func:`closer` does (here, in this
+    module: numba's cache notices changes to the compiled function's own file only). Fills ``first[k]`` (index of the first blocked held
+    sample, n if none), ``brake_free[k]`` and the braking manoeuvre's end
+    ``(x_end[k], y_end[k])``. Returns False at a non-finite sample.
+    """
+    n_k = vf.shape[0]
+    nw, n = cos_h.shape
+    nb = brake_dv.shape[0]
+    for k in range(n_k):
+        j = k % nw
+        v = vf[k]
+        first[k] = n
+        for s in range(n):
+            if s * v * dt > reach:
+                break
+            c = v * t[s] * sinc[j, s]
+            xs = px + c * cos_h[j, s]
+            ys = py + c * sin_h[j, s]
+            if not (math.isfinite(xs) and math.isfinite(ys)):
+                return False
+            dx = xs - px
+            dy = ys - py
+            if dx * dx + dy * dy <= free2:
+                continue
+            g = verdict(xs, ys, state, answers, gx0, gy0, cell)
+            if g == 2 or (g == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)):
+                first[k] = s
+                break
+        free = True
+        sx = 0.0
+        sy = 0.0
+        xs = px
+        ys = py
+        for s in range(nb):
+            c = max(0.0, v - brake_dv[s]) * dt * brake_sinc[j, s]
+            tx = c * cos_b[j, s]
+            ty = c * sin_b[j, s]
+            sx = tx if s == 0 else sx + tx
+            sy = ty if s == 0 else sy + ty
+            xs = px + sx
+            ys = py + sy
+            if free:
+                if not (math.isfinite(xs) and math.isfinite(ys)):
+                    return False
+                dx = xs - px
+                dy = ys - py
+                if dx * dx + dy * dy > free2:
+                    g = verdict(xs, ys, state, answers, gx0, gy0, cell)
+                    free = not (g == 2 or (g == 1 and closer(xs, ys, required, pts, head, nxt, bx0, by0, size)))
+        brake_free[k] = free
+        x_end[k] = xs
+        y_end[k] = ys
+    return True
 
 
 #: The kernels' grid arguments of a map without a grid.
@@ -237,15 +315,18 @@ class PointMap:
         self._inner_off = np.column_stack([oi[r < self.clearance - slack], oj[r < self.clearance - slack]])
         self._table = np.full(1024, _EMPTY, dtype=np.int64)  # the 1 cm cells holding a kept point
         self._n_keys = 0
+        self._sentinel_seen = np.zeros(1, dtype=bool)  # the cell whose key is the table's empty marker
         self._init_buckets(self.origin, self.origin + self.cell * (np.array(self.shape) - 1))
 
     def _init_buckets(self, lo, hi) -> None:
         """Empty point storage and buckets covering the box ``lo``-``hi``."""
         extent = np.maximum(np.asarray(hi, dtype=float) - lo, 0.0)
-        self._bucket = max(self.BUCKET, 1.01 * math.sqrt((extent[0] + self.BUCKET) * (extent[1] + self.BUCKET)
-                                                         / self.MAX_BUCKETS))
+        size = self.BUCKET
+        while (extent[0] / size + 1) * (extent[1] / size + 1) > self.MAX_BUCKETS:  # any aspect ratio
+            size *= 1.5
+        self._bucket = size
         self._bucket_origin = np.asarray(lo, dtype=float).copy()
-        nb = (int(extent[0] // self._bucket) + 1, int(extent[1] // self._bucket) + 1)
+        nb = (int(extent[0] / size) + 1, int(extent[1] / size) + 1)
         self._head = np.full(nb, -1, dtype=np.int64)
         self._buf = np.zeros((64, 2))
         self._next = np.full(64, -1, dtype=np.int64)
@@ -287,7 +368,7 @@ class PointMap:
         if 2 * (self._n_keys + len(key)) > len(self._table):
             self._grow_table(self._n_keys + len(key))
         fresh = np.empty(len(key), dtype=bool)
-        self._n_keys += _fresh(self._table, key, fresh)
+        self._n_keys += _fresh(self._table, key, fresh, self._sentinel_seen)
         if not fresh.any():
             return
         new = pts[fresh]  # the first point of each new cell, in the order given
@@ -299,7 +380,7 @@ class PointMap:
         """A key table for at least ``n`` keys at most half full, holding the keys so far."""
         old = self._table[self._table != _EMPTY]
         self._table = np.full(1 << max(10, int(2 * n).bit_length()), _EMPTY, dtype=np.int64)
-        self._n_keys = _fresh(self._table, old, np.empty(len(old), dtype=bool))
+        self._n_keys = _fresh(self._table, old, np.empty(len(old), dtype=bool), np.zeros(1, dtype=bool))
 
     def distance(self, xy, bound: float = np.inf) -> np.ndarray:
         """Exact distance from each position (N, 2) to the nearest kept point.
@@ -363,11 +444,13 @@ class PointMap:
         Raises
         ------
         ValueError
-            If a position is not finite.
+            If a position is not finite or ``required`` is not a finite distance >= 0.
         """
         xy = np.ascontiguousarray(xy, dtype=float).reshape(-1, 2)
         if not np.isfinite(xy).all():
             raise ValueError("positions must be finite")
+        if not (required >= 0 and math.isfinite(required)):
+            raise ValueError(f"required must be a finite distance >= 0, got {required!r}")
         out = np.zeros(len(xy), dtype=bool)
         if self._n:
             _blocked(xy, float(required), *self.kernel_args(required), out)

@@ -158,3 +158,35 @@ def test_the_first_point_of_each_1cm_cell_is_kept_in_order():
     assert np.array_equal(pm.points, np.array(want))
     # The grid now holds every kept point's cell: a position on a kept point is blocked.
     assert pm.blocked(pm.points[::50], 0.35).all()
+
+
+def test_a_point_on_the_far_edge_of_the_buckets_is_found():
+    # Points are filed by the clamped int((p - origin) / size); a query just beyond the last one must
+    # read that bucket (1.0 // 0.2 == 4 but int(1.0 / 0.2) == 5: the two must not be mixed).
+    # At 1e9 m the query box's lower edge rounds onto the last point's bucket boundary.
+    pm = PointMap.from_points([[1e9, 0.0], [1e9 + 1.0, 0.0]])
+    q, bound = [[1e9 + 1.5, 0.0]], 0.5000000001
+    want, _ = cKDTree(pm.points).query(q, distance_upper_bound=bound)
+    assert pm.distance(q, bound)[0] == want[0] == 0.5
+    assert pm.blocked(q, bound).tolist() == [True]
+
+
+def test_collinear_points_far_apart_stay_within_the_bucket_budget():
+    pm = PointMap.from_points([[0.0, 0.0], [1e8, 0.0], [1e12, 0.0]])
+    assert pm._head.size <= PointMap.MAX_BUCKETS
+    assert pm.distance([[1e8 + 3.0, 4.0]], 10.0)[0] == 5.0
+
+
+def test_blocked_refuses_a_bad_clearance():
+    pm = PointMap.from_points([[0.0, 0.0]])
+    for bad in (np.nan, -0.5, np.inf):
+        with pytest.raises(ValueError, match="required must be a finite distance >= 0"):
+            pm.blocked([[0.1, 0.0]], bad)
+
+
+def test_the_cell_whose_key_is_the_tables_empty_marker_is_kept_once():
+    # x = -21474836.475 m lies in 1 cm cell -2**31 and y = 0.005 m in cell 0: key -2**63, the marker.
+    pm = PointMap((-21474840.0, -1.0, -21474830.0, 1.0), 0.35)
+    for _ in range(3):
+        pm.add([[-21474836.475, 0.005]])
+    assert len(pm.points) == 1
