@@ -496,3 +496,15 @@ def test_executed_arc_is_rollout_bit_for_bit():
         n = dwa_mod._CHECK_SUBSTEPS
         want = rollout(pose, np.full((1, n), v), np.full((1, n), w), 0.1 / n)[0]
         assert np.array_equal(dwa_mod._executed_arc(pose, v, w, 0.1).view(np.int64), want.view(np.int64))
+
+
+def test_smoothing_is_ndimage_convolve_bit_for_bit():
+    from scipy.ndimage import convolve
+
+    rng = np.random.default_rng(9)
+    for shape in ((15, 21), (2, 2), (3, 7)):
+        for _ in range(100):
+            g = rng.uniform(0, 3, shape) * (rng.uniform(size=shape) > 0.3)
+            out = np.empty(shape)
+            dwa_mod._smooth(g, dwa_mod._KERNEL, out)
+            assert np.array_equal(out.view(np.int64), convolve(g, dwa_mod._KERNEL, mode="nearest").view(np.int64))

@@ -394,3 +394,56 @@ def test_scan_matches_sphere_tracing(world, pose):
     # converges slowly and is left out of the comparison.
     converged = (c < 1e-11) | (t >= rs)
     np.testing.assert_allclose(r[converged], t[converged], atol=1e-7)
+
+
+def _numpy_segment_hits(ux, uy, ex, ey, wx, wy, ct, length, t_min):
+    """The (segments x beams) numpy formulation the compiled segment loop replaced (the test's oracle)."""
+    import fahp.lrf as L
+
+    ex, ey, wx, wy, ct, length = (a[:, None] for a in (ex, ey, wx, wy, ct, length))
+    denom = ux * ey - uy * ex
+    cs = wx * uy - wy * ux
+    hit = (denom < -L._PARALLEL_TOL * length) & (cs <= -L._S_TOL * denom) & (cs >= (1 + L._S_TOL) * denom)
+    t = np.divide(ct, denom, out=np.full(denom.shape, np.inf), where=hit)
+    if t_min > -np.inf:
+        t[t < t_min] = np.inf
+    return np.maximum(t.min(axis=0), 0.0)
+
+
+def _numpy_circle_hits(ux, uy, fx, fy, r, dist_c, t_floor):
+    """The (circles x beams) numpy formulation the compiled circle loop replaced (the test's oracle)."""
+    fx, fy, r, dist_c = (a[:, None] for a in (fx, fy, r, dist_c))
+    b = ux * fx + uy * fy
+    cc = (dist_c - r) * (dist_c + r)
+    disc = b * b - cc
+    ok = disc >= -1e-12 * r * r
+    sq = np.sqrt(np.maximum(disc, 0.0))
+    t1 = np.divide(cc, sq - b, out=-b - sq, where=b < 0)
+    ok &= t1 >= t_floor
+    return np.maximum(np.where(ok, t1, np.inf).min(axis=0), 0.0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_compiled_ray_casting_is_the_numpy_formulation_bit_for_bit(seed):
+    import fahp.lrf as L
+
+    rng = np.random.default_rng(seed)
+    ux, uy = LRF()._unit
+    k = 40
+    a = rng.uniform(-2.5, 2.5, (k, 2)) * rng.choice([1.0, 0.0], (k, 1), p=[0.9, 0.1])  # some edges through the robot
+    e = rng.uniform(-2, 2, (k, 2))
+    wx, wy = a[:, 0], a[:, 1]
+    ct, length = wx * e[:, 1] - wy * e[:, 0], np.hypot(e[:, 0], e[:, 1])
+    for t_min in (-np.inf, L._TOUCH_TOL):
+        out = np.empty(ux.shape)
+        L._segment_hits(ux, uy, e[:, 0].copy(), e[:, 1].copy(), wx.copy(), wy.copy(), ct, length, t_min, out)
+        want = _numpy_segment_hits(ux, uy, e[:, 0], e[:, 1], wx, wy, ct, length, t_min)
+        assert np.array_equal(out.view(np.int64), want.view(np.int64))
+    f = rng.uniform(-2.5, 2.5, (k, 2))
+    r = rng.uniform(0.05, 1.0, k)
+    dist_c = np.hypot(f[:, 0], f[:, 1])
+    for t_floor in (-L._INSIDE_TOL, L._TOUCH_TOL):
+        out = np.empty(ux.shape)
+        L._circle_hits(ux, uy, f[:, 0].copy(), f[:, 1].copy(), r, dist_c, t_floor, out)
+        want = _numpy_circle_hits(ux, uy, f[:, 0], f[:, 1], r, dist_c, t_floor)
+        assert np.array_equal(out.view(np.int64), want.view(np.int64))
