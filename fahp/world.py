@@ -55,7 +55,7 @@ from typing import Any, Callable, ClassVar, Union
 import numpy as np
 
 from . import validate
-from .compiled import jit
+from .compiled import inline, jit
 from .geometry import (
     check_simple_polygon,
     crossing_parity,
@@ -1071,6 +1071,13 @@ _TOUCH = 1e-6
 _CULL = 1e-9
 
 
+@inline
+def _clip01(t):
+    """``np.clip(t, 0.0, 1.0)`` of a finite float: numpy's maximum, then minimum."""
+    t = t if t > 0.0 else 0.0
+    return t if t < 1.0 else 1.0
+
+
 @jit
 def _fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
     """``out[i]``: distance of the segment (px, py) -> Q[i] to the edges and circles given, as
@@ -1080,7 +1087,7 @@ def _fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
     per circle: from its centre to the segment less r (>= 0); then at least ``f_min`` (the start
     to the nearest edge), and 0 where the segment properly crosses an edge. ``hypot`` is taken
     only where the squared distance is within ``((r + cap)(1 + _CULL))**2``. The operations are
-    numpy's, one by one (``np.clip``'s ``max`` then ``min``).
+    numpy's, one by one (``np.clip`` as :func:`_clip01`).
     """
     grow = 1.0 + _CULL
     lim = cap * grow
@@ -1106,9 +1113,7 @@ def _fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
                 continue
             wax = qx - ax[e]
             way = qy - ay[e]
-            t = (wax * ex[e] + way * ey[e]) / ee_e[e]
-            t = t if t > 0.0 else 0.0
-            t = t if t < 1.0 else 1.0
+            t = _clip01((wax * ex[e] + way * ey[e]) / ee_e[e])
             ux = wax - t * ex[e]
             uy = way - t * ey[e]
             if ux * ux + uy * uy <= lim2:
@@ -1118,9 +1123,7 @@ def _fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
             wx1 = (ax[e] + ex[e]) - px
             wy1 = (ay[e] + ey[e]) - py
             for wx, wy in ((wx0, wy0), (wx1, wy1)):
-                s = (wx * dx + wy * dy) / ee_d
-                s = s if s > 0.0 else 0.0
-                s = s if s < 1.0 else 1.0
+                s = _clip01((wx * dx + wy * dy) / ee_d)
                 ux = wx - s * dx
                 uy = wy - s * dy
                 if ux * ux + uy * uy <= lim2:
@@ -1137,9 +1140,7 @@ def _fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
                 continue
             wx = cx[c] - px
             wy = cy[c] - py
-            s = (wx * dx + wy * dy) / ee_d
-            s = s if s > 0.0 else 0.0
-            s = s if s < 1.0 else 1.0
+            s = _clip01((wx * dx + wy * dy) / ee_d)
             ux = wx - s * dx
             uy = wy - s * dy
             lc = (cr[c] + cap) * grow
