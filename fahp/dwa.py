@@ -74,6 +74,62 @@ def _smooth(g, kernel, out):
             out[i, j] = acc
 
 
+@jit
+def _score(vf, nw, dt, n_h, first, brake_free, v_brake, a_max, bearing, th_end, cap, v_max, weights, smoothing,
+           kernel, dist, admissible, heading, clear, vel, g, smooth):
+    """The window's terms, G and the choice (:func:`evaluate_window`): the flat index of the best sample, -1 if none.
+
+    numpy's expressions one sample at a time, in its order: ``dist``, the
+    admissibility test, ``heading = 1 - |wrap(bearing - theta_end)| / pi`` (the
+    wrap :func:`fahp.geometry.wrap_angle`'s, with numpy's ``mod``), the
+    clearance and velocity terms, then G normalised by each term's largest
+    admissible value, summed from 0 in the order heading, clearance, velocity;
+    sigma by :func:`_smooth`; the first maximum, as ``argmax``.
+    """
+    k = vf.size
+    two_pi = 2.0 * np.pi
+    anyone = False
+    for i in range(k):
+        d = vf[i] * dt * first[i] if first[i] < n_h else np.inf
+        dist[i] = d
+        ok = brake_free[i] and (vf[i] <= math.sqrt(2.0 * d * a_max) or vf[i] == v_brake)
+        admissible[i] = ok
+        anyone = anyone or ok
+        m = np.fmod(bearing[i] - th_end[i % nw] + np.pi, two_pi)  # np.mod: fmod moved into [0, 2 pi)
+        if m < 0.0:  # (np.mod's +0.0 for a zero remainder gives the same |a| as fmod's -0.0)
+            m += two_pi
+        a = m - np.pi
+        if a >= np.pi:
+            a = a - two_pi
+        heading[i] = 1.0 - abs(a) / np.pi
+        clear[i] = min(d, cap)
+        vel[i] = vf[i] / v_max
+    if not anyone:
+        return -1
+    for i in range(k):
+        g[i] = 0.0
+    for term, weight in ((heading, weights[0]), (clear, weights[1]), (vel, weights[2])):
+        top = -np.inf
+        for i in range(k):
+            if admissible[i] and term[i] > top:
+                top = term[i]
+        if weight > 0 and top > 0:
+            for i in range(k):
+                g[i] = g[i] + weight * term[i] / top
+    for i in range(k):
+        if not admissible[i]:
+            g[i] = 0.0
+    if smoothing:
+        _smooth(g.reshape((k // nw, nw)), kernel, smooth.reshape((k // nw, nw)))
+        g = smooth
+    best = 0
+    for i in range(k):
+        g[i] = g[i] if admissible[i] else -np.inf
+        if g[i] > g[best]:
+            best = i
+    return best
+
+
 @dataclass(frozen=True)
 class DWA:
     """Parameters of the Dynamic Window Approach (the terms are explained in docs/dwa.md).
@@ -433,7 +489,6 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     ang = pose[2] + geo.half
     th_b = pose[2] + geo.brake_th
     mid = th_b[:, :-1] + geo.brake_half
-    th_end = np.tile(th_b[:, -1], nv)
 
     required = radius + dwa.margin
     pmap = points if isinstance(points, PointMap) else PointMap.from_points(points)
@@ -454,38 +509,18 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
                         geo.brake_dv, geo.brake_sinc, np.cos(mid), np.sin(mid), (d0 - required) ** 2, required,
                         *pmap.kernel_args(required), first, brake_free, x_end, y_end):
         raise ValueError("the pose must be finite")
-    # Arc length of the last free sample before the first blocked one.
-    dist = np.where(first < geo.t.size, vf * dt * first, np.inf)
-    # Eq. 5 of Fox et al. is a continuous approximation of "can stop"; on the
-    # maximal-deceleration row (vs[0]) the braking manoeuvre is exactly what
-    # the robot will do, so there it alone decides (otherwise the
-    # approximation could reject the very command that stops the robot).
-    fox = (vf <= np.sqrt(2.0 * dist * lim.a_max)) | (vf == vs[0])
-    admissible = brake_free & fox
-
-    bearing = np.arctan2(goal[1] - y_end, goal[0] - x_end)
-    heading = 1.0 - np.abs(wrap_angle(bearing - th_end)) / np.pi
-    clear = np.minimum(dist, dwa.clearance_cap)
-    vel = vf / lim.v_max
-
-    score = np.full(vf.size, -np.inf)
-    choice = None
-    command = geo.command
-    if admissible.any():
-        g = np.zeros(vf.size)
-        for weight, term in ((dwa.heading, heading), (dwa.clearance, clear), (dwa.velocity, vel)):
-            top = term[admissible].max()
-            if weight > 0 and top > 0:
-                g += weight * term / top
-        g = np.where(admissible, g, 0.0)
-        if dwa.smoothing:
-            smooth = np.empty((nv, nw))
-            _smooth(g.reshape(nv, nw), _KERNEL, smooth)
-            g = smooth.ravel()
-        score = np.where(admissible, g, -np.inf)
-        best = int(np.argmax(score))
-        choice = (best // nw, best % nw)
-        command = (float(vf[best]), float(wf[best]))
+    bearing = np.arctan2(goal[1] - y_end, goal[0] - x_end)  # numpy's arctan2; the rest in _score
+    dist, heading, clear, vel, g, score = (np.empty(k) for _ in range(6))
+    admissible = np.empty(k, dtype=bool)
+    best = _score(vf, nw, dt, geo.t.size, first, brake_free, vs[0], lim.a_max, bearing, th_b[:, -1].copy(),
+                  dwa.clearance_cap, lim.v_max, (dwa.heading, dwa.clearance, dwa.velocity), dwa.smoothing, _KERNEL,
+                  dist, admissible, heading, clear, vel, g, score)
+    if best < 0:
+        choice, command = None, geo.command
+        score = np.full(k, -np.inf)
+    else:
+        choice, command = (best // nw, best % nw), (float(vf[best]), float(wf[best]))
+        score = score if dwa.smoothing else g
 
     shape = (nv, nw)
     return Window(v=vs, omega=ws, dist=dist.reshape(shape), brake_free=brake_free.reshape(shape),

@@ -508,3 +508,53 @@ def test_smoothing_is_ndimage_convolve_bit_for_bit():
             out = np.empty(shape)
             dwa_mod._smooth(g, dwa_mod._KERNEL, out)
             assert np.array_equal(out.view(np.int64), convolve(g, dwa_mod._KERNEL, mode="nearest").view(np.int64))
+
+
+def _numpy_score(vf, nw, dt, n_h, first, brake_free, v_brake, a_max, bearing, th_end, cap, v_max, weights, smoothing):
+    """The numpy formulation :func:`fahp.dwa._score` replaced (the oracle of the next test)."""
+    from scipy.ndimage import convolve
+
+    dist = np.where(first < n_h, vf * dt * first, np.inf)
+    admissible = brake_free & ((vf <= np.sqrt(2.0 * dist * a_max)) | (vf == v_brake))
+    heading = 1.0 - np.abs(wrap_angle(bearing - np.tile(th_end, vf.size // nw))) / np.pi
+    clear, vel = np.minimum(dist, cap), vf / v_max
+    score, best = np.full(vf.size, -np.inf), -1
+    if admissible.any():
+        g = np.zeros(vf.size)
+        for weight, term in zip(weights, (heading, clear, vel)):
+            top = term[admissible].max()
+            if weight > 0 and top > 0:
+                g += weight * term / top
+        g = np.where(admissible, g, 0.0)
+        if smoothing:
+            g = convolve(g.reshape(-1, nw), dwa_mod._KERNEL, mode="nearest").ravel()
+        score = np.where(admissible, g, -np.inf)
+        best = int(np.argmax(score))
+    return best, dist, admissible, heading, clear, vel, score
+
+
+def test_scoring_is_the_numpy_formulation_bit_for_bit():
+    rng = np.random.default_rng(11)
+    bits = lambda a: np.asarray(a, dtype=float).view(np.int64)
+    for case in range(400):
+        nv, nw = int(rng.integers(2, 16)), int(rng.integers(2, 22))
+        k, n_h = nv * nw, 30
+        vf = np.repeat(np.sort(rng.uniform(0, 0.5, nv)), nw)
+        vf[: nw * int(rng.integers(0, 2))] = 0.0
+        first = rng.integers(0, n_h + 1, k)
+        brake_free = rng.uniform(size=k) > rng.choice([0.0, 0.3, 1.0])
+        # bearings and end headings on and around the wrap's edges (+-pi, multiples of 2 pi)
+        bearing = rng.choice([np.pi, -np.pi, 0.0, -0.0, 2 * np.pi]) * (rng.uniform(size=k) > 0.5) + rng.normal(0, 2, k)
+        th_end = rng.choice([-3 * np.pi, np.pi, 0.0]) + rng.normal(0, 1e-15 if case % 3 else 3, nw)
+        weights = tuple(float(rng.choice([0.0, 0.2, 2.0, rng.uniform(0, 3)])) for _ in range(3))
+        args = (vf, nw, 0.1, n_h, first, brake_free, vf[0], float(rng.uniform(0.2, 2)), bearing, th_end,
+                float(rng.choice([1.5, 0.05])), 0.5, weights, bool(case % 2))
+        dist, heading, clear, vel, g, score = (np.empty(k) for _ in range(6))
+        admissible = np.empty(k, dtype=bool)
+        best = dwa_mod._score(*args, dwa_mod._KERNEL, dist, admissible, heading, clear, vel, g, score)
+        want = _numpy_score(*args)
+        assert best == want[0]
+        for got, expected in zip((dist, admissible, heading, clear, vel), want[1:6]):
+            assert np.array_equal(bits(got), bits(expected))
+        if best >= 0:
+            assert np.array_equal(bits(score if args[-1] else g), bits(want[6]))
