@@ -26,6 +26,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import validate
+from .compiled import jit
 from .dwa import DWA, simulate_dwa
 from .geometry import point_segment_distance, segment_distance, wrap_angle
 from .lrf import LRF, scan
@@ -137,20 +138,11 @@ class Route:
         return self.points[i] + t * self.edges[i]
 
     def project(self, xy, s_min: float = 0.0, s_max: float = math.inf) -> float:
-        """Arc length of the route point nearest ``xy`` among those with ``s_min <= s <= s_max``."""
-        xy = np.asarray(xy, dtype=float)
+        """Arc length of the route point nearest ``xy`` among those with ``s_min <= s <= s_max`` (the first if tied)."""
+        x, y = (float(v) for v in np.asarray(xy, dtype=float).reshape(2))
         s_max = min(s_max, self.length)
         s_min = min(max(s_min, 0.0), s_max)
-        length = np.diff(self.s)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(length > 0, ((xy - self.points[:-1]) * self.edges).sum(axis=1) / length ** 2, 0.0)
-        lo, hi = np.maximum(self.s[:-1], s_min), np.minimum(self.s[1:], s_max)
-        ok = lo <= hi
-        s = np.clip(self.s[:-1] + np.clip(t, 0.0, 1.0) * length, lo, hi)[ok]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            frac = np.where(length[ok] > 0, (s - self.s[:-1][ok]) / length[ok], 0.0)
-        pts = self.points[:-1][ok] + frac[:, None] * self.edges[ok]
-        return float(s[int(np.argmin(np.hypot(*(pts - xy).T)))])
+        return _project(self.points, self.edges, self.s, x, y, float(s_min), float(s_max))
 
     def piece(self, s0: float, s1: float) -> np.ndarray:
         """The route between arc lengths ``s0 <= s1`` as a polyline (M >= 2, 2)."""
@@ -160,6 +152,35 @@ class Route:
     def carrot(self, s: float, lookahead: float) -> np.ndarray:
         """The carrot: the route point ``lookahead`` beyond arc length ``s`` (the goal at the end)."""
         return self.point_at(s + lookahead)
+
+
+@jit
+def _project(points, edges, s, x, y, s_min, s_max):
+    """:meth:`Route.project`: per edge within ``[s_min, s_max]``, the foot of ``(x, y)`` clipped to the
+    edge and to the interval, then the nearest by ``hypot`` (the first of equals).
+
+    numpy's operations one by one (``np.clip`` is a maximum, then a minimum); the edge's length
+    is the difference of the cumulative lengths ``s``, as ``np.diff(s)``.
+    """
+    best_d, best_s = math.inf, s_min
+    for i in range(edges.shape[0]):
+        length = s[i + 1] - s[i]
+        lo = s[i] if s[i] >= s_min else s_min
+        hi = s[i + 1] if s[i + 1] <= s_max else s_max
+        if not lo <= hi:
+            continue
+        t = ((x - points[i, 0]) * edges[i, 0] + (y - points[i, 1]) * edges[i, 1]) / (length * length) \
+            if length > 0 else 0.0
+        t = t if t > 0.0 else 0.0
+        t = t if t < 1.0 else 1.0
+        si = s[i] + t * length
+        si = si if si > lo else lo
+        si = si if si < hi else hi
+        frac = (si - s[i]) / length if length > 0 else 0.0
+        d = math.hypot(points[i, 0] + frac * edges[i, 0] - x, points[i, 1] + frac * edges[i, 1] - y)
+        if d < best_d:
+            best_d, best_s = d, si
+    return best_s
 
 
 def _surface_distance(ob, pts: np.ndarray) -> np.ndarray:
@@ -191,19 +212,10 @@ def seen_obstacles(world: World, pose, ranges, lrf: LRF, candidates, points=None
     if not len(pts) or not candidates:
         return set()
     lo, hi = pts.min(axis=0) - TOUCH_TOL, pts.max(axis=0) + TOUCH_TOL
-    out = set()
-    for i in candidates:
-        ob = world.obstacles[i]
-        if isinstance(ob, Circle):
-            box = (ob.x - ob.radius, ob.y - ob.radius, ob.x + ob.radius, ob.y + ob.radius)
-        else:
-            v = ob.edges()[:, 0]
-            box = (*v.min(axis=0), *v.max(axis=0))
-        if box[0] > hi[0] or box[2] < lo[0] or box[1] > hi[1] or box[3] < lo[1]:
-            continue
-        if _surface_distance(ob, pts).min() <= TOUCH_TOL:
-            out.add(i)
-    return out
+    idx = np.asarray(candidates, dtype=int)
+    box = world.obstacle_boxes[idx]
+    near = idx[(box[:, 0] <= hi[0]) & (box[:, 2] >= lo[0]) & (box[:, 1] <= hi[1]) & (box[:, 3] >= lo[1])]
+    return {int(i) for i in near if _surface_distance(world.obstacles[i], pts).min() <= TOUCH_TOL}
 
 
 class RouteFollower:

@@ -540,6 +540,14 @@ class World:
         return _readonly(np.array([i for i, ob in enumerate(self.obstacles) if isinstance(ob, Rect)], dtype=int))
 
     @cached_property
+    def obstacle_boxes(self) -> np.ndarray:
+        """Each obstacle's bounding box, rows ``[x0, y0, x1, y1]`` (N, 4) [m]: a circle's ``x -+ r``,
+        ``y -+ r``; a rect's or polygon's least and greatest vertex coordinates."""
+        rows = [(ob.x - ob.radius, ob.y - ob.radius, ob.x + ob.radius, ob.y + ob.radius) if isinstance(ob, Circle)
+                else (*ob.edges()[:, 0].min(axis=0), *ob.edges()[:, 0].max(axis=0)) for ob in self.obstacles]
+        return _readonly(np.array(rows, dtype=float).reshape(-1, 4))
+
+    @cached_property
     def segment_geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Rows of :attr:`segments` as start a (M, 2), vector e (M, 2), length |e| (M,) and box lo/hi (M, 2) [m]."""
         seg = self.segments

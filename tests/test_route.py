@@ -190,3 +190,49 @@ def test_route_clearance_agrees_with_the_world_geometry():
     for _ in range(200):
         P, Q = rng.uniform(0, 9, (2, 3, 2))
         assert _clearance(obs, P, Q) == pytest.approx(segments_clearance(w, P, Q).min(), abs=1e-12)
+
+
+def _numpy_project(route, xy, s_min=0.0, s_max=np.inf):
+    """The numpy formulation of :meth:`Route.project` the compiled loop replaced (the oracle below)."""
+    xy = np.asarray(xy, dtype=float)
+    s_max = min(s_max, route.length)
+    s_min = min(max(s_min, 0.0), s_max)
+    length = np.diff(route.s)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(length > 0, ((xy - route.points[:-1]) * route.edges).sum(axis=1) / length**2, 0.0)
+    lo, hi = np.maximum(route.s[:-1], s_min), np.minimum(route.s[1:], s_max)
+    ok = lo <= hi
+    s = np.clip(route.s[:-1] + np.clip(t, 0.0, 1.0) * length, lo, hi)[ok]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(length[ok] > 0, (s - route.s[:-1][ok]) / length[ok], 0.0)
+    pts = route.points[:-1][ok] + frac[:, None] * route.edges[ok]
+    return float(s[int(np.argmin(np.hypot(*(pts - xy).T)))])
+
+
+def test_projection_is_the_numpy_formulation_bit_for_bit():
+    rng = np.random.default_rng(5)
+    for case in range(2000):
+        n = int(rng.integers(1, 12))
+        pts = rng.uniform(-20, 20, (n, 2))
+        if n > 2 and case % 4 == 0:
+            pts[1] = pts[0]  # a zero-length edge
+        if case % 5 == 0:
+            pts = np.round(pts)  # ties between equally near edges
+        if n > 1 and case % 7 == 0:
+            pts = np.vstack([pts, pts[::-1]])  # there and back: every point is as near twice
+        r = Route(pts)
+        xy = (rng.uniform(-25, 25, 2), np.round(rng.uniform(-20, 20, 2)), pts[rng.integers(len(pts))])[case % 3]
+        s_min = float(rng.uniform(-1, r.length + 1)) if case % 2 else 0.0
+        s_max = max(s_min, 0.0) + float(rng.choice([np.inf, rng.uniform(0, 8), 0.0]))
+        got, want = r.project(xy, s_min, s_max), _numpy_project(r, xy, s_min, s_max)
+        assert got == want and np.signbit(got) == np.signbit(want)
+
+
+def test_obstacle_boxes_hold_every_outline():
+    w = load_factory()
+    for ob, box in zip(w.obstacles, w.obstacle_boxes):
+        v = ob.edges()[:, 0] if not isinstance(ob, Circle) else None
+        if v is None:
+            assert tuple(box) == (ob.x - ob.radius, ob.y - ob.radius, ob.x + ob.radius, ob.y + ob.radius)
+        else:
+            assert tuple(box) == (*v.min(axis=0), *v.max(axis=0))
