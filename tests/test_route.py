@@ -236,3 +236,48 @@ def test_obstacle_boxes_hold_every_outline():
             assert tuple(box) == (ob.x - ob.radius, ob.y - ob.radius, ob.x + ob.radius, ob.y + ob.radius)
         else:
             assert tuple(box) == (*v.min(axis=0), *v.max(axis=0))
+
+
+def _numpy_clearance(obstacles, P, Q):
+    """The numpy formulation of ``route._clearance`` the compiled loop replaced (the oracle below)."""
+    from fahp.geometry import point_segment_distance, segment_distance
+
+    d = Q - P
+    best = np.inf
+    for ob in obstacles:
+        if isinstance(ob, Circle):
+            best = min(best, float(point_segment_distance(np.array([ob.x, ob.y]), P, d).min()) - ob.radius)
+        else:
+            e = ob.edges()
+            dist = segment_distance(P[:, None], d[:, None], e[None, :, 0], (e[:, 1] - e[:, 0])[None]).min()
+            best = min(best, 0.0 if ob.contains(P).any() else float(dist))
+    return max(best, 0.0)
+
+
+def test_route_clearance_is_the_numpy_formulation_bit_for_bit():
+    from fahp.route import _clearance
+    from fahp.world import Polygon
+
+    rng = np.random.default_rng(8)
+    for case in range(600):
+        obs = []
+        for _ in range(int(rng.integers(0, 4))):
+            x, y = rng.uniform(0, 8, 2)
+            kind = rng.integers(3)
+            if kind == 0:
+                obs.append(Circle(float(x), float(y), float(rng.uniform(0.1, 1.0))))
+            elif kind == 1:
+                obs.append(Rect(float(x), float(y), float(rng.uniform(0.2, 2)), float(rng.uniform(0.2, 2))))
+            else:
+                obs.append(Polygon(np.array([[x, y], [x + 1.5, y + 0.2], [x + 0.4, y + 1.3]])))
+        n = int(rng.integers(1, 5))
+        P = rng.uniform(-1, 9, (n, 2))
+        Q = rng.uniform(-1, 9, (n, 2))
+        if case % 3 == 0:
+            P, Q = np.round(P), np.round(Q)  # touching and collinear cases on integer points
+        if case % 5 == 0:
+            Q[0] = P[0]  # a zero-length segment
+        if case % 7 == 0 and n > 1:
+            P[:] = P[0]  # a fan from one point
+        got, want = _clearance(obs, P, Q), _numpy_clearance(obs, P, Q)
+        assert got == want, (case, got, want)
