@@ -229,33 +229,44 @@ def _cast_segments(
     ndarray, shape (B,)
     """
     a, e, length, lo, hi = world.segment_geometry
-    # Bounding-box cull: a segment whose box, grown by rs, misses the robot
-    # is out of range for every beam.
-    near = (lo[:, 0] - rs <= x) & (hi[:, 0] + rs >= x) & (lo[:, 1] - rs <= y) & (hi[:, 1] + rs >= y)
-    wx, wy = a[:, 0] - x, a[:, 1] - y
-    # cross(w, e) is minus the distance of the origin from the segment's line
-    # times |e|: negative on the free (right) side.
-    ct = wx * e[:, 1] - wy * e[:, 0]
-    # Back-face cull: from the obstacle side of its line an edge can only be
-    # left, never entered (this is also what lets a robot standing exactly
-    # on an edge see away from it).
-    keep = np.flatnonzero(near & (ct <= _INSIDE_TOL * length))
-    if keep.size == 0:
-        return np.full(ux.shape, np.inf)
-    # Rotate the few kept segments into the robot frame rather than the
-    # beams into the world frame (cross products are rotation invariant).
-    c, s = math.cos(heading), math.sin(heading)
-    ex, ey = e[keep, 0], e[keep, 1]
-    wx, wy = wx[keep], wy[keep]
-    ct, length = ct[keep], length[keep]
-    # o + t d = a + s e  =>  t = cross(w, e) / cross(d, e),  s = cross(w, d) / cross(d, e).
-    # Entering through the obstacle (left) side means cross(d, e) < 0, and
-    # then s in [0, 1] is equivalent to denom <= cs <= 0 (with a little slack
-    # so a beam aimed exactly at a corner cannot slip between two edges).
     out = np.empty(ux.shape)
-    _segment_hits(ux, uy, c * ex + s * ey, c * ey - s * ex, c * wx + s * wy, c * wy - s * wx, ct, length,
-                  float(t_min), out)
+    _scan_segments(a, e, length, lo, hi, float(x), float(y), math.cos(heading), math.sin(heading), float(rs),
+                   float(t_min), ux, uy, out)
     return out
+
+
+@jit
+def _scan_segments(a, e, length, lo, hi, x, y, c, s, rs, t_min, ux, uy, out):
+    """:func:`_cast_segments` after its look-ups: the culls, the rotation into the robot frame
+    (``c, s`` the heading's cos and sin), then :func:`_segment_hits`; numpy's operations one by one.
+    """
+    m = a.shape[0]
+    ex, ey, wx, wy, ct, ln = np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    n = 0
+    for k in range(m):
+        # Bounding-box cull: a segment whose box, grown by rs, misses the robot is out of range
+        # for every beam.
+        if not (lo[k, 0] - rs <= x and hi[k, 0] + rs >= x and lo[k, 1] - rs <= y and hi[k, 1] + rs >= y):
+            continue
+        wxk, wyk = a[k, 0] - x, a[k, 1] - y
+        # cross(w, e) is minus the distance of the origin from the segment's line times |e|:
+        # negative on the free (right) side. Back-face cull: from the obstacle side of its line an
+        # edge can only be left, never entered (this is also what lets a robot standing exactly on
+        # an edge see away from it).
+        ctk = wxk * e[k, 1] - wyk * e[k, 0]
+        if not ctk <= _INSIDE_TOL * length[k]:
+            continue
+        # Rotate the few kept segments into the robot frame rather than the beams into the world
+        # frame (cross products are rotation invariant).
+        ex[n], ey[n] = c * e[k, 0] + s * e[k, 1], c * e[k, 1] - s * e[k, 0]
+        wx[n], wy[n] = c * wxk + s * wyk, c * wyk - s * wxk
+        ct[n], ln[n] = ctk, length[k]
+        n += 1
+    # o + t d = a + s e  =>  t = cross(w, e) / cross(d, e),  s = cross(w, d) / cross(d, e).
+    # Entering through the obstacle (left) side means cross(d, e) < 0, and then s in [0, 1] is
+    # equivalent to denom <= cs <= 0 (with a little slack so a beam aimed exactly at a corner
+    # cannot slip between two edges). No segment kept: inf for every beam.
+    _segment_hits(ux, uy, ex[:n], ey[:n], wx[:n], wy[:n], ct[:n], ln[:n], t_min, out)
 
 
 def _cast_circles(
@@ -280,20 +291,31 @@ def _cast_circles(
     -------
     ndarray, shape (B,)
     """
-    circ = world.circles
-    fx, fy, r = x - circ[:, 0], y - circ[:, 1], circ[:, 2]
-    dist_c = np.hypot(fx, fy)
-    keep = np.flatnonzero(dist_c - r <= rs)
-    if keep.size == 0:
-        return np.full(ux.shape, np.inf)
-    c, s = math.cos(heading), math.sin(heading)
-    fx, fy = fx[keep], fy[keep]
+    out = np.empty(ux.shape)
+    _scan_circles(world.circles, float(x), float(y), math.cos(heading), math.sin(heading), float(rs),
+                  max(-_INSIDE_TOL, float(t_min)), ux, uy, out)
+    return out
+
+
+@jit
+def _scan_circles(circ, x, y, c, s, rs, t_floor, ux, uy, out):
+    """:func:`_cast_circles` after its look-ups: the range cull, the rotation into the robot frame,
+    then :func:`_circle_hits`; numpy's operations one by one.
+    """
+    m = circ.shape[0]
+    fx, fy, r, dist_c = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    n = 0
+    for k in range(m):
+        fxk, fyk = x - circ[k, 0], y - circ[k, 1]
+        d = math.hypot(fxk, fyk)
+        if not d - circ[k, 2] <= rs:
+            continue
+        fx[n], fy[n], r[n], dist_c[n] = c * fxk + s * fyk, c * fyk - s * fxk, circ[k, 2], d
+        n += 1
     # |o + t d - c|^2 = r^2  =>  t^2 + 2 b t + cc = 0; a tangent ray has disc = 0 up to rounding
     # and counts as touching. Entry root without cancellation: t1 = cc / (sq - b) when b < 0; when
     # b >= 0 the circle is behind (or the robot sits on it) and t1 = -b - sq <= 0.
-    out = np.empty(ux.shape)
-    _circle_hits(ux, uy, c * fx + s * fy, c * fy - s * fx, r[keep], dist_c[keep], max(-_INSIDE_TOL, t_min), out)
-    return out
+    _circle_hits(ux, uy, fx[:n], fy[:n], r[:n], dist_c[:n], t_floor, out)
 
 
 def scan(world: World, pose, lrf: LRF = LRF(), sensor_range: float | None = None) -> np.ndarray:

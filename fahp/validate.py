@@ -222,6 +222,12 @@ def pose(value: Any, name: str, sizes: tuple[int, ...] = (3,)) -> np.ndarray:
     >>> pose([1, 2, 4 * np.pi], "start").tolist()
     [1.0, 2.0, 0.0]
     """
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.ndim == 1 and value.size in sizes:
+        arr = value.copy()  # the loop's own pose, every cycle: the checks below without the per-number calls
+        if all(math.isfinite(v) for v in arr.tolist()):
+            if arr.size == 3 and not -math.pi <= arr[2] < math.pi:
+                arr[2] = wrap_angle(arr[2])
+            return arr
     layout = " or ".join({2: "[x, y]", 3: "[x, y, heading]"}[s] for s in sizes)
     if (isinstance(value, (str, bytes, dict, set, frozenset)) or not hasattr(value, "__len__")
             or np.ma.isMaskedArray(value)):

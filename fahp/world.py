@@ -933,6 +933,21 @@ def _obstacle_index(world: World, p: np.ndarray) -> np.ndarray:
     return np.where(inside.any(axis=1), np.argmax(inside, axis=1), -1)
 
 
+@jit
+def _rect_or_circle(rect_limits, rect_owner, circles, circle_owner, x, y):
+    """:func:`point_obstacle`'s first two tests: the owner of the first rect, else of the first
+    circle, containing (x, y); -1 if none. A rect row ``[x0, y0, -x1, -y1]`` contains the point iff
+    it is ``<= (x, y, -x, -y)``; a circle iff ``(cx - x)^2 + (cy - y)^2 <= r^2``."""
+    for k in range(rect_limits.shape[0]):
+        if rect_limits[k, 0] <= x and rect_limits[k, 1] <= y and rect_limits[k, 2] <= -x and rect_limits[k, 3] <= -y:
+            return rect_owner[k]
+    for k in range(circles.shape[0]):
+        dx, dy = circles[k, 0] - x, circles[k, 1] - y
+        if dx * dx + dy * dy <= circles[k, 2] * circles[k, 2]:
+            return circle_owner[k]
+    return -1
+
+
 def point_obstacle(world: World, x: float, y: float) -> int:
     """Index of an obstacle containing the point (x, y), -1 if none, -2 if outside the bounds.
 
@@ -957,16 +972,9 @@ def point_obstacle(world: World, x: float, y: float) -> int:
         return -2
     if not world.obstacles:
         return -1
-    r = world._rect_limits
-    if len(r):
-        hit = np.flatnonzero((r <= (x, y, -x, -y)).all(axis=1))
-        if hit.size:
-            return int(world._rect_owner[hit[0]])
-    c = world.circles
-    if len(c):
-        hit = np.flatnonzero((c[:, 0] - x) ** 2 + (c[:, 1] - y) ** 2 <= c[:, 2] ** 2)
-        if hit.size:
-            return int(world.circle_owner[hit[0]])
+    hit = _rect_or_circle(world._rect_limits, world._rect_owner, world.circles, world.circle_owner, float(x), float(y))
+    if hit != -1:
+        return hit
     edges, starts, owner = world._poly_edges
     if len(edges):
         crossings = np.add.reduceat(crossing_parity(np.array([[x, y]]), edges)[0].astype(np.int64), starts)

@@ -467,3 +467,19 @@ def test_dumps_result_writes_null_for_nan():
     assert "NaN" not in text and "Infinity" not in text
     d = json.loads(text)
     assert d["min_clearance"] is None and d["weights"] == [1.0, None] and d["path"] == [[0.0, None, 1.0]]
+
+
+def test_validate_pose_float_array_path_matches_the_general_one():
+    """A float64 array (the navigation loops' own pose) takes a shortcut: same values, same errors."""
+    for p in ([1.5, -2.0, 3.0], [0.0, -0.0, math.pi], [1.0, 2.0, -7.5], [3.0, 4.0]):
+        sizes = (2, 3)
+        a, b = validate.pose(np.array(p), "p", sizes), validate.pose(list(p), "p", sizes)
+        assert a.tobytes() == b.tobytes()
+    arr = np.array([1.0, 2.0, 0.5])
+    assert validate.pose(arr, "p") is not arr  # a copy: the caller's array is never aliased
+    for bad, message in (([1.0, np.nan, 0.0], r"p\[1\] must be a finite number, got nan"),
+                         ([1.0, 2.0, np.inf], r"p\[2\] must be a finite number, got inf")):
+        with pytest.raises(ValueError, match=message):
+            validate.pose(np.array(bad), "p")
+    with pytest.raises(ValueError, match="3 numbers"):
+        validate.pose(np.zeros(4), "p")

@@ -755,3 +755,26 @@ def test_obstacle_entirely_outside_the_bounds_is_refused(ob, name):
 def test_obstacle_partly_inside_the_bounds_is_kept(ob):
     d = {"name": "t", "bounds": [0, 0, 10, 10], "obstacles": [ob], "start": [1, 1, 0], "goal": [5, 2]}
     assert len(world_from_dict(d).obstacles) == 1
+
+
+def test_point_obstacle_agrees_with_obstacle_index():
+    """The single-point look-up (compiled rect and circle tests, then polygons) against the matrix one."""
+    from fahp.factory import load_cluttered_factory
+    from fahp.world import obstacle_index, point_obstacle
+
+    w = load_cluttered_factory()
+    rng = np.random.default_rng(2)
+    x0, y0, x1, y1 = w.bounds
+    pts = np.column_stack([rng.uniform(x0 - 1, x1 + 1, 4000), rng.uniform(y0 - 1, y1 + 1, 4000)])
+    corners = np.concatenate([w.segments[:, 0], w.circles[:, :2] + w.circles[:, 2:] * [1.0, 0.0]])
+    pts = np.concatenate([pts, corners])  # on outlines: inside, as the matrix test counts them
+    want = obstacle_index(w, pts)
+    inside = 0
+    for (x, y), k in zip(pts, want):
+        got = point_obstacle(w, float(x), float(y))
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            assert got == -2
+        else:
+            assert (got == -1) == (k == -1)
+            inside += got >= 0
+    assert inside > 100
