@@ -5,11 +5,17 @@ wrapping, polygon outlines, signed area and simplicity, the even-odd
 crossing test, point-segment and segment-segment distances and proper
 crossings. They broadcast over leading axes and do not validate their
 inputs (the callers do, once); lengths are in metres, angles in radians.
+Two compiled loops give the distances of many segment pairs in these
+functions' arithmetic: :func:`segments_gap` and :func:`segments_blocked`.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from .compiled import inline, jit
 
 __all__ = [
     "wrap_angle",
@@ -21,6 +27,8 @@ __all__ = [
     "proper_crossings",
     "point_segment_distance",
     "segment_distance",
+    "segments_gap",
+    "segments_blocked",
 ]
 
 
@@ -247,3 +255,88 @@ def segment_distance(p, d, a, e):
     if fan:
         dist = np.minimum(point_segment_distance(p[:1], a, e), dist)
     return np.where(proper_crossings(p, d, a, e), 0.0, dist)
+
+
+@inline
+def _point_segment(px, py, ax, ay, ex, ey):
+    """:func:`point_segment_distance` of one point and one segment, its operations in its order."""
+    wx, wy = px - ax, py - ay
+    ee = ex * ex + ey * ey
+    t = (wx * ex + wy * ey) / ee if ee > 0 else 0.0
+    t = t if t > 0.0 else 0.0  # np.clip(t, 0, 1): a maximum, then a minimum
+    t = t if t < 1.0 else 1.0
+    return math.hypot(wx - t * ex, wy - t * ey)
+
+
+@jit
+def segments_gap(P, D, A, E, C):
+    """The least :func:`segment_distance` of the segments P[i] -> P[i] + D[i] to the segments
+    A[j] -> A[j] + E[j], and of their :func:`point_segment_distance` to the centres C[k, :2] less
+    C[k, 2] (discs); inf if there are neither. Bit for bit the numpy functions' values (a test holds
+    it to them); the segment-segment distance is written out, as numba inlines one level only.
+    """
+    best = math.inf
+    for i in range(P.shape[0]):
+        px, py, dx, dy = P[i, 0], P[i, 1], D[i, 0], D[i, 1]
+        for j in range(A.shape[0]):
+            ax, ay, ex, ey = A[j, 0], A[j, 1], E[j, 0], E[j, 1]
+            d = min(min(min(_point_segment(px, py, ax, ay, ex, ey), _point_segment(px + dx, py + dy, ax, ay, ex, ey)),
+                        _point_segment(ax, ay, px, py, dx, dy)), _point_segment(ax + ex, ay + ey, px, py, dx, dy))
+            o1 = ex * (py - ay) - ey * (px - ax)  # proper_crossings' four cross products
+            o2 = ex * (py + dy - ay) - ey * (px + dx - ax)
+            o3 = dx * (ay - py) - dy * (ax - px)
+            o4 = dx * (ay + ey - py) - dy * (ax + ex - px)
+            if o1 * o2 < 0 and o3 * o4 < 0:
+                d = 0.0
+            best = min(best, d)
+        for k in range(C.shape[0]):
+            best = min(best, _point_segment(C[k, 0], C[k, 1], px, py, dx, dy) - C[k, 2])
+    return best
+
+
+@jit
+def segments_blocked(P, Q, lo, hi, centre, half, circ_row, circles, edge_start, edge_count, edges, limit, bad):
+    """``bad[i] |=`` whether an obstacle comes closer than ``limit`` to the segment P[i] -> Q[i].
+
+    Obstacle j is asked about only if its box ``lo[j]``-``hi[j]`` meets the segment's and the
+    segment's line passes within ``|n . half[j]|`` of ``centre[j]`` (``n`` its unit normal): a
+    circle (row ``circ_row[j]`` of ``circles``, -1 if none) by the distance from its centre less its
+    radius, an outline by the :func:`segment_distance` to each of its edges
+    ``edges[edge_start[j]:edge_start[j] + edge_count[j]]``. The arithmetic of those numpy functions,
+    operation by operation (``fahp.shortest`` used them on the pairs the same two culls left).
+    """
+    for i in range(P.shape[0]):
+        if bad[i]:
+            continue
+        px, py, qx, qy = P[i, 0], P[i, 1], Q[i, 0], Q[i, 1]
+        lox, hix = (px, qx) if px <= qx else (qx, px)
+        loy, hiy = (py, qy) if py <= qy else (qy, py)
+        dx, dy = qx - px, qy - py
+        length = math.hypot(dx, dy)
+        nx = -dy / length if length > 0 else 0.0
+        ny = dx / length if length > 0 else 0.0
+        for j in range(centre.shape[0]):
+            if not (lox <= hi[j, 0] and hix >= lo[j, 0] and loy <= hi[j, 1] and hiy >= lo[j, 1]):
+                continue
+            off = abs(nx * (centre[j, 0] - px) + ny * (centre[j, 1] - py))
+            if not off <= abs(nx) * half[j, 0] + abs(ny) * half[j, 1]:
+                continue
+            c = circ_row[j]
+            if c >= 0 and _point_segment(circles[c, 0], circles[c, 1], px, py, dx, dy) - circles[c, 2] < limit:
+                bad[i] = True
+                break
+            for k in range(edge_start[j], edge_start[j] + edge_count[j]):
+                ax, ay = edges[k, 0, 0], edges[k, 0, 1]
+                ex, ey = edges[k, 1, 0] - ax, edges[k, 1, 1] - ay
+                d = min(min(min(_point_segment(px, py, ax, ay, ex, ey),
+                                _point_segment(px + dx, py + dy, ax, ay, ex, ey)),
+                            _point_segment(ax, ay, px, py, dx, dy)), _point_segment(ax + ex, ay + ey, px, py, dx, dy))
+                o1 = ex * (py - ay) - ey * (px - ax)
+                o2 = ex * (py + dy - ay) - ey * (px + dx - ax)
+                o3 = dx * (ay - py) - dy * (ax - px)
+                o4 = dx * (ay + ey - py) - dy * (ax + ex - px)
+                if (0.0 if o1 * o2 < 0 and o3 * o4 < 0 else d) < limit:
+                    bad[i] = True
+                    break
+            if bad[i]:
+                break

@@ -26,9 +26,9 @@ from functools import lru_cache
 import numpy as np
 
 from . import validate
-from .compiled import inline, jit
+from .compiled import jit
 from .dwa import DWA, simulate_dwa
-from .geometry import point_segment_distance, wrap_angle
+from .geometry import point_segment_distance, segments_gap, wrap_angle
 from .lrf import LRF, scan
 from .planner import Planner, make_planner, navigate
 from .result import NavigationResult
@@ -285,7 +285,7 @@ def _clearance(obstacles, P: np.ndarray, Q: np.ndarray) -> float:
 
     :func:`fahp.geometry.segment_distance` to every outline edge and
     :func:`fahp.geometry.point_segment_distance` from every circle's centre (less
-    r), as one compiled loop (:func:`_gaps`); 0 if a start point lies inside a
+    r), as one compiled loop (:func:`fahp.geometry.segments_gap`); 0 if a start point lies inside a
     rect or polygon.
     """
     outlines = [ob for ob in obstacles if not isinstance(ob, Circle)]
@@ -294,42 +294,7 @@ def _clearance(obstacles, P: np.ndarray, Q: np.ndarray) -> float:
     e = np.concatenate([ob.edges() for ob in outlines]) if outlines else np.empty((0, 2, 2))
     c = np.array([(ob.x, ob.y, ob.radius) for ob in obstacles if isinstance(ob, Circle)], dtype=float).reshape(-1, 3)
     P = np.ascontiguousarray(P, dtype=float)
-    return max(_gaps(P, Q - P, np.ascontiguousarray(e[:, 0]), e[:, 1] - e[:, 0], c), 0.0)
-
-
-@inline
-def _point_segment(px, py, ax, ay, ex, ey):
-    """:func:`fahp.geometry.point_segment_distance` of one point and segment, numpy's operations in order."""
-    wx, wy = px - ax, py - ay
-    ee = ex * ex + ey * ey
-    t = (wx * ex + wy * ey) / ee if ee > 0 else 0.0
-    t = t if t > 0.0 else 0.0
-    t = t if t < 1.0 else 1.0
-    return math.hypot(wx - t * ex, wy - t * ey)
-
-
-@jit
-def _gaps(P, D, A, E, C):
-    """The least :func:`fahp.geometry.segment_distance` of the segments P[i] -> P[i] + D[i] to the
-    edges A[j] -> A[j] + E[j] (0 for a proper crossing), and of their point-segment distance to the
-    circles' centres C[k, :2] less C[k, 2] (inf if there is neither)."""
-    best = math.inf
-    for i in range(P.shape[0]):
-        px, py, dx, dy = P[i, 0], P[i, 1], D[i, 0], D[i, 1]
-        for j in range(A.shape[0]):
-            ax, ay, ex, ey = A[j, 0], A[j, 1], E[j, 0], E[j, 1]
-            d = min(min(min(_point_segment(px, py, ax, ay, ex, ey), _point_segment(px + dx, py + dy, ax, ay, ex, ey)),
-                        _point_segment(ax, ay, px, py, dx, dy)), _point_segment(ax + ex, ay + ey, px, py, dx, dy))
-            o1 = ex * (py - ay) - ey * (px - ax)
-            o2 = ex * (py + dy - ay) - ey * (px + dx - ax)
-            o3 = dx * (ay - py) - dy * (ax - px)
-            o4 = dx * (ay + ey - py) - dy * (ax + ex - px)
-            if o1 * o2 < 0 and o3 * o4 < 0:
-                d = 0.0
-            best = min(best, d)
-        for k in range(C.shape[0]):
-            best = min(best, _point_segment(C[k, 0], C[k, 1], px, py, dx, dy) - C[k, 2])
-    return best
+    return max(segments_gap(P, Q - P, np.ascontiguousarray(e[:, 0]), e[:, 1] - e[:, 0], c), 0.0)
 
 
 def route_planner(method: str, name: str = "") -> Planner:

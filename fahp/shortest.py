@@ -25,7 +25,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from . import validate
-from .geometry import point_segment_distance, segment_distance
+from .geometry import segments_blocked
 from .world import World, obstacle_index, segments_clearance
 
 __all__ = ["ShortestPath", "shortest_path", "ARC_STEP", "ARC_EXCESS"]
@@ -41,9 +41,6 @@ _TOL = 1e-9
 
 #: Angular tolerance [rad] for a tangent point on the boundary of a corner wedge.
 _ANG_TOL = 1e-9
-
-#: Upper bound on the elements of one (segments x obstacles) temporary.
-_BLOCK = 1 << 21
 
 _TWO_PI = 2.0 * math.pi
 
@@ -129,54 +126,10 @@ class _Checker:
         n_obs = len(self.centre)
         if n_obs == 0 or len(P) == 0:
             return bad
-        step = max(1, _BLOCK // n_obs)
-        for s in range(0, len(P), step):
-            sl = slice(s, s + step)
-            bad[sl] |= self._blocked_block(P[sl], Q[sl])
-        return bad
-
-    def _blocked_block(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
-        r = self.radius
-        lo, hi = np.minimum(P, Q), np.maximum(P, Q)
-        olo, ohi = self.centre - self.half, self.centre + self.half
-        # Axis-aligned box overlap (obstacle boxes grown by the radius) ...
-        overlap = lo[:, 0:1] <= ohi[:, 0]
-        overlap &= hi[:, 0:1] >= olo[:, 0]
-        overlap &= lo[:, 1:2] <= ohi[:, 1]
-        overlap &= hi[:, 1:2] >= olo[:, 1]
-        i, j = np.nonzero(overlap)
-        # ... then the separating axis along the segment's normal.
-        d = Q - P
-        length = np.hypot(d[:, 0], d[:, 1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            nx = np.where(length > 0, -d[:, 1] / length, 0.0)
-            ny = np.where(length > 0, d[:, 0] / length, 0.0)
-        c, h = self.centre[j], self.half[j]
-        off = np.abs(nx[i] * (c[:, 0] - P[i, 0]) + ny[i] * (c[:, 1] - P[i, 1]))
-        near = off <= np.abs(nx[i]) * h[:, 0] + np.abs(ny[i]) * h[:, 1]
-        i, j = i[near], j[near]
-        bad = np.zeros(len(P), dtype=bool)
-        if not i.size:
-            return bad
-        # Circles: distance from the centre to the segment, less the radius.
-        crow = self.circ_row[j]
-        is_c = crow >= 0
-        if is_c.any():
-            ic, cc = i[is_c], self.circles[crow[is_c]]
-            dist = point_segment_distance(cc[:, :2], P[ic], d[ic]) - cc[:, 2]
-            bad[ic[dist < r - _TOL]] = True
-        # Rects and polygons: distance to every edge of the overlapping obstacles.
-        reps = self.edge_count[j]
-        if reps.sum():
-            ii = np.repeat(i, reps)
-            first = np.repeat(self.edge_start[j], reps)
-            k = first + np.arange(len(ii)) - np.repeat(np.cumsum(reps) - reps, reps)
-            keep = ~bad[ii]
-            ii, k = ii[keep], k[keep]
-            a = self.edges[k, 0]
-            e = self.edges[k, 1] - a
-            dist = segment_distance(P[ii], d[ii], a, e)
-            bad[ii[dist < r - _TOL]] = True
+        P, Q = np.ascontiguousarray(P, dtype=float), np.ascontiguousarray(Q, dtype=float)
+        segments_blocked(P, Q, self.centre - self.half, self.centre + self.half, self.centre, self.half,
+                         self.circ_row, self.circles, self.edge_start, self.edge_count, self.edges,
+                         self.radius - _TOL, bad)
         return bad
 
 

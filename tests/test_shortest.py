@@ -311,3 +311,60 @@ def test_shortest_path_is_remembered_per_world_and_radius():
     assert shortest_path(w, radius=0.2) is not a and shortest_path(w, radius=0.2).length < a.length
     with pytest.raises(ValueError, match="read-only"):
         a.path[0, 0] = 5.0  # a remembered path cannot be changed by a caller
+
+
+def _numpy_blocked(ch, P, Q):
+    """The numpy formulation of ``_Checker.blocked`` the compiled loop replaced (the oracle below)."""
+    from fahp.geometry import point_segment_distance, segment_distance
+    from fahp.shortest import _TOL
+
+    bad = ~(ch.in_inner(P) & ch.in_inner(Q))
+    lo, hi = np.minimum(P, Q), np.maximum(P, Q)
+    olo, ohi = ch.centre - ch.half, ch.centre + ch.half
+    overlap = ((lo[:, 0:1] <= ohi[:, 0]) & (hi[:, 0:1] >= olo[:, 0]) & (lo[:, 1:2] <= ohi[:, 1])
+               & (hi[:, 1:2] >= olo[:, 1]))
+    i, j = np.nonzero(overlap)
+    d = Q - P
+    length = np.hypot(d[:, 0], d[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nx = np.where(length > 0, -d[:, 1] / length, 0.0)
+        ny = np.where(length > 0, d[:, 0] / length, 0.0)
+    c, h = ch.centre[j], ch.half[j]
+    off = np.abs(nx[i] * (c[:, 0] - P[i, 0]) + ny[i] * (c[:, 1] - P[i, 1]))
+    near = off <= np.abs(nx[i]) * h[:, 0] + np.abs(ny[i]) * h[:, 1]
+    i, j = i[near], j[near]
+    crow = ch.circ_row[j]
+    is_c = crow >= 0
+    if is_c.any():
+        ic, cc = i[is_c], ch.circles[crow[is_c]]
+        bad[ic[point_segment_distance(cc[:, :2], P[ic], d[ic]) - cc[:, 2] < ch.radius - _TOL]] = True
+    reps = ch.edge_count[j]
+    if reps.sum():
+        ii = np.repeat(i, reps)
+        k = np.repeat(ch.edge_start[j], reps) + np.arange(len(ii)) - np.repeat(np.cumsum(reps) - reps, reps)
+        a = ch.edges[k, 0]
+        dist = segment_distance(P[ii], d[ii], a, ch.edges[k, 1] - a)
+        bad[ii[dist < ch.radius - _TOL]] = True
+    return bad
+
+
+def test_segment_checker_is_the_numpy_formulation():
+    from fahp.factory import load_cluttered_factory
+    from fahp.generate import generate_world
+    from fahp.shortest import _Checker
+
+    rng = np.random.default_rng(4)
+    for w in (load_cluttered_factory(), generate_world(3), generate_world(7, kind="dense")):
+        x0, y0, x1, y1 = w.bounds
+        corners = w.segments[:-4, 0]
+        for radius in (0.3, 0.0, 0.55):
+            ch = _Checker(w, radius)
+            P = np.column_stack([rng.uniform(x0, x1, 3000), rng.uniform(y0, y1, 3000)])
+            Q = P + rng.normal(0, 2.0, P.shape)
+            # segments from and to corners, offset by exactly the radius (touching cases), and points
+            P[:500] = corners[rng.integers(len(corners), size=500)] + [radius, 0.0]
+            Q[500:800] = corners[rng.integers(len(corners), size=300)] - [0.0, radius]
+            Q[800:900] = P[800:900]
+            got, want = ch.blocked(P, Q), _numpy_blocked(ch, P, Q)
+            assert np.array_equal(got, want)
+            assert 0.05 < got.mean() < 0.95
