@@ -558,3 +558,11 @@ def test_scoring_is_the_numpy_formulation_bit_for_bit():
             assert np.array_equal(bits(got), bits(expected))
         if best >= 0:
             assert np.array_equal(bits(score if args[-1] else g), bits(want[6]))
+
+
+@pytest.mark.parametrize("pose", [(np.nan, 1.0, 0.0), (1.0, np.inf, 0.0), (1.0, 1.0, np.nan)])
+def test_window_refuses_a_non_finite_pose(pose):
+    """Also when every sample would lie in the certified ball (no obstacle point anywhere near)."""
+    for points in (np.zeros((0, 2)), np.array([[50.0, 50.0]])):
+        with pytest.raises(ValueError, match="must be finite"):  # the position by the memory's query
+            evaluate_window(DWA(), pose, (0.2, 0.0), (5.0, 5.0), points, 0.3)
