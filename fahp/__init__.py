@@ -11,7 +11,8 @@ Sub-modules, one idea each: ``ahp``, ``fuzzy`` (the decision core, re-exported
 here), ``geometry``, ``world``, ``lrf``, ``safety``, ``planner``, ``metrics``, ``sensitivity``,
 ``factory``, ``apf``, ``unicycle``, ``execute``, ``dwa``, ``route``, ``shortest``,
 ``generate``, ``result``, ``registry``, ``benchmark``, ``compare``, ``placements``, ``readings``,
-``plots``, ``animate``, ``interactive``, ``report``, ``paths``, ``cli``, ``validate`` (the input checks every module shares).
+``plots``, ``animate``, ``interactive``, ``report``, ``paths``, ``cli``, ``validate`` (the input checks every module shares),
+``pointmap`` (the DWA's point memory), ``compiled`` (the one numba decorator), ``pool`` (the one process pool).
 """
 
 from .ahp import (

@@ -12,7 +12,6 @@ planner that checks its moves (all of ours do), and notebook 08 asserts that.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import sys
 from functools import partial
 
@@ -20,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from . import metrics, registry
+from .pool import ordered_map
 from .world import CollisionError, World
 
 __all__ = ["PLANNERS", "MAX_STEPS", "TARGETS", "FLOAT_FORMAT", "run_planner", "run_one", "run_benchmark",
@@ -70,12 +70,6 @@ def run_one(task, shortest: dict) -> dict:
     }
 
 
-def _indexed(f, item):
-    """``(i, f(task))`` for an ``(i, task)`` pair (the pool returns rows in any order)."""
-    i, task = item
-    return i, f(task)
-
-
 def run_benchmark(worlds, planners=None, processes: int = 2, progress: bool | None = None) -> pd.DataFrame:
     """Every planner on every world.
 
@@ -110,18 +104,12 @@ def run_benchmark(worlds, planners=None, processes: int = 2, progress: bool | No
         progress = sys.stderr.isatty()
     bar = dict(total=len(tasks), disable=not progress, bar_format="{l_bar}{bar:30}| {n_fmt}/{total_fmt}",
                desc="benchmark", mininterval=30.0)
-    f = partial(run_one, shortest=shortest)
-    if processes > 1:
-        # Longest tasks first (a DWA run costs about ten sub-goal runs, the
-        # unicycle baseline two), one at a time, in whatever order they
-        # finish: the workers end together; the rows are put back in task order.
-        cost = {"dwa": 0, "unicycle": 1}
-        pending = sorted(enumerate(tasks), key=lambda it: cost.get(PLANNERS[it[1][1]][0], 2))
-        with mp.get_context("fork").Pool(processes) as pool:
-            done = list(tqdm(pool.imap_unordered(partial(_indexed, f), pending, chunksize=1), **bar))
-        rows = [row for _, row in sorted(done, key=lambda it: it[0])]  # task order, as with one process
-    else:
-        rows = [f(t) for t in tqdm(tasks, **bar)]
+    # Longest tasks first (a DWA run costs about ten sub-goal runs, the unicycle baseline two), one at
+    # a time, in whatever order they finish: the workers end together; the rows come back in task order.
+    cost = {"dwa": 0, "unicycle": 1}
+    longest = sorted(range(len(tasks)), key=lambda i: cost.get(PLANNERS[tasks[i][1]][0], 2))
+    rows = ordered_map(partial(run_one, shortest=shortest), tasks, processes, order=longest,
+                       progress=lambda it: tqdm(it, **bar))
     order = {p: i for i, p in enumerate(planners)}
     df = pd.DataFrame(rows)
     df["_o"] = df["planner"].map(order)

@@ -21,15 +21,20 @@ import pandas as pd
 
 from . import metrics, registry
 from .execute import execute
+from .pool import ordered_map
 
 __all__ = ["ROWS", "run_all", "table8"]
 
 ROWS = tuple(registry.TABLE8)
 
 
-def run_all(world) -> dict:
-    """Every row's result on ``world``: ``{row: NavigationResult}`` in the order of :data:`ROWS`."""
-    return {row: registry.run(name, world, **options) for row, (name, options) in registry.TABLE8.items()}
+def run_all(world, processes: int = 1) -> dict:
+    """Every row's result on ``world``: ``{row: NavigationResult}`` in the order of :data:`ROWS`.
+
+    ``processes`` > 1 runs the rows in forked workers (:func:`fahp.pool.ordered_map`); the results are the same.
+    """
+    entries = list(registry.TABLE8.values())
+    return dict(zip(ROWS, ordered_map(lambda e: registry.run(e[0], world, **e[1]), entries, processes)))
 
 
 def _execute(world, name: str, r):
@@ -45,8 +50,10 @@ def _execute(world, name: str, r):
     return ex.status, ex.path
 
 
-def table8(world, results: dict) -> pd.DataFrame:
+def table8(world, results: dict, processes: int = 1) -> pd.DataFrame:
     """Table 8 for our runs: ideal and unicycle-executed metrics of every row.
+
+    ``processes`` > 1 executes the rows in forked workers (:func:`fahp.pool.ordered_map`); the table is the same.
 
     Returns
     -------
@@ -56,24 +63,27 @@ def table8(world, results: dict) -> pd.DataFrame:
         steep_turns, min_clearance_m, mean_clearance_m, near_fraction,
         status`` (the clearance measures of :func:`fahp.metrics.path_metrics`).
     """
-    rows = {}
-    spacing = world.robot.sensor_range
-    for name, r in results.items():
-        ideal = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max, spacing=spacing)
-        status_u, path_u = _execute(world, name, r)
-        done = status_u == "reached"
-        exe = metrics.path_metrics(world, path_u, r.subgoal_safety, r.sm_max, spacing=spacing)
-        rows[name] = {
-            ("ideal", "distance_m"): ideal.distance, ("ideal", "safety_score"): ideal.safety_score,
-            ("ideal", "steep_turns"): ideal.steep_turns, ("ideal", "min_clearance_m"): ideal.min_clearance,
-            ("ideal", "mean_clearance_m"): ideal.mean_clearance, ("ideal", "near_fraction"): ideal.near_fraction,
-            ("ideal", "status"): r.status,
-            ("unicycle", "distance_m"): exe.distance, ("unicycle", "safety_score"): ideal.safety_score if done else np.nan,
-            ("unicycle", "steep_turns"): exe.steep_turns, ("unicycle", "min_clearance_m"): exe.min_clearance,
-            ("unicycle", "mean_clearance_m"): exe.mean_clearance, ("unicycle", "near_fraction"): exe.near_fraction,
-            ("unicycle", "status"): status_u,
-        }
-    t = pd.DataFrame.from_dict(rows, orient="index")
+    rows = ordered_map(lambda item: _row(world, *item), list(results.items()), processes)
+    t = pd.DataFrame.from_dict(dict(zip(results, rows)), orient="index")
     t.columns = pd.MultiIndex.from_tuples(t.columns)
     t.index.name = "method"
     return t
+
+
+def _row(world, name: str, r) -> dict:
+    """One row of :func:`table8`: the ideal and the unicycle-executed metrics of result ``r``."""
+    spacing = world.robot.sensor_range
+    ideal = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max, spacing=spacing)
+    status_u, path_u = _execute(world, name, r)
+    done = status_u == "reached"
+    exe = metrics.path_metrics(world, path_u, r.subgoal_safety, r.sm_max, spacing=spacing)
+    return {
+        ("ideal", "distance_m"): ideal.distance, ("ideal", "safety_score"): ideal.safety_score,
+        ("ideal", "steep_turns"): ideal.steep_turns, ("ideal", "min_clearance_m"): ideal.min_clearance,
+        ("ideal", "mean_clearance_m"): ideal.mean_clearance, ("ideal", "near_fraction"): ideal.near_fraction,
+        ("ideal", "status"): r.status,
+        ("unicycle", "distance_m"): exe.distance, ("unicycle", "safety_score"): ideal.safety_score if done else np.nan,
+        ("unicycle", "steep_turns"): exe.steep_turns, ("unicycle", "min_clearance_m"): exe.min_clearance,
+        ("unicycle", "mean_clearance_m"): exe.mean_clearance, ("unicycle", "near_fraction"): exe.near_fraction,
+        ("unicycle", "status"): status_u,
+    }

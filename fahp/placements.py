@@ -24,7 +24,7 @@ differences up to 1 cm in distance and in clearance as ties (notebook 07's rule)
 
 from __future__ import annotations
 
-import multiprocessing as mp
+from functools import partial
 from typing import Callable, Iterable, Mapping, NamedTuple
 
 import numpy as np
@@ -32,6 +32,7 @@ import pandas as pd
 from scipy import stats
 
 from . import metrics, validate
+from .pool import ordered_map
 from .world import World, check_path
 
 __all__ = ["MEASURES", "SAFETY_MEASURE", "LENGTH_TIE", "PAPER_METHODS", "Claim", "CLAIMS", "CI_SEED", "run_placements",
@@ -128,34 +129,14 @@ def run_placements(world_fn: Callable[[int], World], seeds: Iterable[int],
     """
     processes = validate.integer(processes, "processes", minimum=1)
     tasks = [(int(seed), name) for seed in seeds for name in runners]
-    global _JOB
-    _JOB = (world_fn, runners, threshold_deg)
-    try:
-        if processes > 1 and len(tasks) > 1:
-            with mp.get_context("fork").Pool(processes) as pool:
-                done = pool.imap_unordered(_indexed_row, enumerate(tasks), chunksize=1)
-                rows = [row for _, row in sorted(done, key=lambda it: it[0])]
-        else:
-            rows = [_row(t) for t in tasks]
-    finally:
-        _JOB = None
+    rows = ordered_map(partial(_row, world_fn=world_fn, runners=runners, threshold_deg=threshold_deg), tasks,
+                       processes)
     return pd.DataFrame(rows, columns=["world", "seed", "method", "status", "reached", *MEASURES])
 
 
-#: ``(world_fn, runners, threshold_deg)`` of the running :func:`run_placements`; forked workers inherit it,
-#: so only ``(seed, method)`` pairs are sent to them and runners need not be picklable.
-_JOB = None
-
-
-def _indexed_row(item):
-    i, task = item
-    return i, _row(task)
-
-
-def _row(task) -> dict:
+def _row(task, world_fn, runners, threshold_deg) -> dict:
     """One (seed, method) run -> one row of :func:`run_placements`."""
     seed, name = task
-    world_fn, runners, threshold_deg = _JOB
     world = world_fn(seed)
     r = runners[name](world)
     check_path(world, np.asarray(r.path)[:, :2], world.robot.radius)
