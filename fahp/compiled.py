@@ -7,8 +7,8 @@ the numpy (or scipy) expression it replaces. Compiled code is cached next to
 the module (``__pycache__``), so a process after the first loads it in
 milliseconds. numba's cache notices changes to the compiled function's own
 file only, so a compiled function calls compiled functions of its own module
-only. Used by :mod:`fahp.pointmap`, :mod:`fahp.dwa`, :mod:`fahp.world` and
-:mod:`fahp.lrf`.
+only. Used by :mod:`fahp.pointmap`, :mod:`fahp.dwa`, :mod:`fahp.world`,
+:mod:`fahp.lrf`, :mod:`fahp.geometry` and :mod:`fahp.route`.
 """
 
 from __future__ import annotations

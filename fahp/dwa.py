@@ -459,7 +459,7 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     pose : array_like (3,)
         ``(x, y, theta)`` [m, m, rad].
     velocity : (float, float)
-        Current ``(v, omega)`` [m/s, rad/s].
+        Current ``(v, omega)`` [m/s, rad/s], finite, ``v >= 0`` (the robot does not reverse).
     goal : array_like (2,)
         [m]
     points : array_like (M, 2) or PointMap
@@ -475,6 +475,8 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     pose = np.asarray(pose, dtype=float)
     goal = np.asarray(goal, dtype=float)
     v0, w0 = float(velocity[0]), float(velocity[1])
+    if not (v0 >= 0 and math.isfinite(v0) and math.isfinite(w0)):
+        raise ValueError(f"velocity must be (v >= 0, omega), both finite, got ({v0!r}, {w0!r})")
     lim, dt = dwa.limits, dwa.dt
     geo = _window_geometry(dwa, v0, w0, math.copysign(1.0, v0), math.copysign(1.0, w0))
     vs, ws, vf, wf = geo.vs.copy(), geo.ws.copy(), geo.vf, geo.wf

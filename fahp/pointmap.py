@@ -202,7 +202,7 @@ def window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_si
     nb = brake_dv.shape[0]
     if not (math.isfinite(px) and math.isfinite(py)):
         return False
-    # A held sample whose arc length v t[s] (no less than its chord |c|: |sinc| <= 1) is below
+    # A held sample whose arc length |v| t[s] (no less than its chord |c|: |sinc| <= 1) is below
     # `inside` lies within sqrt(free2) of (px, py) however its coordinates round: free, and not
     # even computed. The slack covers the rounding of sinc, of the chord's product and of the
     # coordinates (sums with px, py), many times over.
@@ -214,7 +214,7 @@ def window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_si
         for s in range(n):
             if s * v * dt > reach:
                 break
-            if v * t[s] < inside:
+            if abs(v) * t[s] < inside:
                 continue
             c = v * t[s] * sinc[j, s]
             xs = px + c * cos_h[j, s]

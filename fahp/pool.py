@@ -40,23 +40,37 @@ def ordered_map(f: Callable, items: Iterable, processes: int = 1, order: Sequenc
     processes : int
         Worker processes, >= 1; 1 (or a single item) runs in this process.
     order : sequence of int, optional
-        The order the item indices are handed out in (e.g. longest first, so
-        the workers end together); default the items' order.
+        The order the item indices are handed out in, a permutation of
+        ``range(len(items))`` (e.g. longest first, so the workers end
+        together); default the items' order. Ignored when run in this process.
     progress : callable, optional
-        Wraps the iterator of finished tasks (e.g. a tqdm bar with ``total``).
+        Wraps the iterator of finished tasks (e.g. a tqdm bar with ``total``);
+        what it yields is for counting only.
 
     Returns
     -------
     list
         The results in the items' order.
+
+    Raises
+    ------
+    ValueError
+        If ``processes`` is not an integer >= 1 or ``order`` is not a permutation.
+
+    Notes
+    -----
+    Called inside a worker (a nested map) it runs serially there: a pool's
+    workers cannot fork workers of their own. Not for use from two threads at once.
     """
     global _JOB
     processes = validate.integer(processes, "processes", minimum=1)
     items = list(items)
+    order = range(len(items)) if order is None else [int(i) for i in order]
+    if sorted(order) != list(range(len(items))):
+        raise ValueError(f"order must be a permutation of range({len(items)}), got {list(order)[:10]}...")
     wrap = progress or (lambda it: it)
-    if processes == 1 or len(items) <= 1:
+    if processes == 1 or len(items) <= 1 or mp.current_process().daemon:
         return list(wrap(f(x) for x in items))
-    order = range(len(items)) if order is None else order
     _JOB = (f, items)
     try:
         with mp.get_context("fork").Pool(min(processes, len(items))) as pool:

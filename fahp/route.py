@@ -138,8 +138,19 @@ class Route:
         return self.points[i] + t * self.edges[i]
 
     def project(self, xy, s_min: float = 0.0, s_max: float = math.inf) -> float:
-        """Arc length of the route point nearest ``xy`` among those with ``s_min <= s <= s_max`` (the first if tied)."""
-        x, y = (float(v) for v in np.asarray(xy, dtype=float).reshape(2))
+        """Arc length of the route point nearest ``xy`` among those with ``s_min <= s <= s_max`` (the first if tied).
+
+        ``s_min`` is raised to 0 and ``s_max`` lowered to the length (``s_min`` to at most ``s_max``).
+
+        Raises
+        ------
+        ValueError
+            If ``xy`` is not two finite numbers, ``s_min`` is NaN, or ``s_max`` is NaN or below 0
+            (no route point in the window).
+        """
+        x, y = (float(v) for v in validate.pose(xy, "xy", sizes=(2,)))
+        if math.isnan(s_min) or math.isnan(s_max) or s_max < 0:
+            raise ValueError(f"the window [s_min, s_max] must hold a route point, got [{s_min!r}, {s_max!r}]")
         s_max = min(s_max, self.length)
         s_min = min(max(s_min, 0.0), s_max)
         return _project(self.points, self.edges, self.s, x, y, float(s_min), float(s_max))
@@ -209,10 +220,11 @@ def seen_obstacles(world: World, pose, ranges, lrf: LRF, candidates, points=None
     behind it.
     """
     pts = hit_points(world, pose, ranges, lrf) if points is None else points
+    candidates = list(candidates)
     if not len(pts) or not candidates:
         return set()
     lo, hi = pts.min(axis=0) - TOUCH_TOL, pts.max(axis=0) + TOUCH_TOL
-    idx = np.asarray(candidates, dtype=int)
+    idx = np.array(candidates, dtype=int)
     box = world.obstacle_boxes[idx]
     near = idx[(box[:, 0] <= hi[0]) & (box[:, 2] >= lo[0]) & (box[:, 1] <= hi[1]) & (box[:, 3] >= lo[1])]
     return {int(i) for i in near if _surface_distance(world.obstacles[i], pts).min() <= TOUCH_TOL}

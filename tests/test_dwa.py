@@ -566,3 +566,33 @@ def test_window_refuses_a_non_finite_pose(pose):
     for points in (np.zeros((0, 2)), np.array([[50.0, 50.0]])):
         with pytest.raises(ValueError, match="must be finite"):  # the position by the memory's query
             evaluate_window(DWA(), pose, (0.2, 0.0), (5.0, 5.0), points, 0.3)
+
+
+def test_window_skip_only_skips_samples_inside_the_certified_ball():
+    """The compiled loop does not compute a held sample whose arc length |v| t is below its `inside`
+    radius; each such sample, computed as the loop would, passes the ball test it skips (large
+    coordinates and the negative speeds of a negative current speed included)."""
+    rng = np.random.default_rng(12)
+    d = DWA()
+    for case in range(200):
+        px, py = float(rng.choice([1.0, 1e3, 1e6])) * rng.uniform(-1, 1, 2)
+        th = float(rng.uniform(-np.pi, np.pi))
+        v0, w0 = float(rng.uniform(-0.6, 0.5)), float(rng.uniform(-1.0, 1.0))
+        geo = dwa_mod._window_geometry(d, v0, w0, math.copysign(1.0, v0), math.copysign(1.0, w0))
+        free2 = float(rng.uniform(0.0, 2.0)) ** 2
+        inside = math.sqrt(free2) * (1.0 - 1e-9) - 1e-12 * (1.0 + abs(px) + abs(py) + geo.reach)  # as in the loop
+        ang = th + geo.half
+        nw = geo.ws.size
+        for k in range(geo.vf.size):
+            v, j = geo.vf[k], k % nw
+            c = v * geo.t * geo.sinc[j]
+            dx, dy = (px + c * np.cos(ang[j])) - px, (py + c * np.sin(ang[j])) - py
+            skipped = abs(v) * geo.t < inside
+            assert np.all(dx[skipped] * dx[skipped] + dy[skipped] * dy[skipped] <= free2)
+
+
+@pytest.mark.parametrize("velocity", [(-0.1, 0.0), (np.nan, 0.0), (0.2, np.inf), (-1e-12, 0.3)])
+def test_window_refuses_a_negative_or_non_finite_velocity(velocity):
+    """The robot does not reverse (the dynamic window starts at v >= 0); a negative speed is refused."""
+    with pytest.raises(ValueError, match="velocity must be"):
+        evaluate_window(DWA(), (0.0, 0.0, 0.0), velocity, (5.0, 5.0), wall_points(1.0), 0.3)

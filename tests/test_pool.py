@@ -41,3 +41,16 @@ def test_progress_wraps_the_finished_tasks():
 def test_bad_process_count(processes):
     with pytest.raises((ValueError, TypeError), match="processes"):
         ordered_map(abs, [1, 2], processes=processes)
+
+
+def test_a_nested_map_runs_serially_in_the_worker():
+    inner = lambda x: ordered_map(lambda y: (y, os.getpid()), [x, x + 1], processes=2)
+    got = ordered_map(inner, [0, 10], processes=2)
+    assert [[y for y, _ in row] for row in got] == [[0, 1], [10, 11]]
+    assert all(len({pid for _, pid in row}) == 1 and row[0][1] != os.getpid() for row in got)
+
+
+@pytest.mark.parametrize("order", [[0, 1], [0, 1, 1], [0, 1, 3], [2, 1, 0, 3]])
+def test_order_must_be_a_permutation(order):
+    with pytest.raises(ValueError, match="permutation"):
+        ordered_map(abs, [1, 2, 3], processes=2, order=order)

@@ -228,14 +228,34 @@ def test_projection_is_the_numpy_formulation_bit_for_bit():
         assert got == want and np.signbit(got) == np.signbit(want)
 
 
-def test_obstacle_boxes_hold_every_outline():
-    w = load_factory()
-    for ob, box in zip(w.obstacles, w.obstacle_boxes):
-        v = ob.edges()[:, 0] if not isinstance(ob, Circle) else None
-        if v is None:
-            assert tuple(box) == (ob.x - ob.radius, ob.y - ob.radius, ob.x + ob.radius, ob.y + ob.radius)
-        else:
-            assert tuple(box) == (*v.min(axis=0), *v.max(axis=0))
+def test_obstacle_boxes_hand_computed():
+    from fahp.world import Polygon
+
+    obs = (Rect(1.0, 2.0, 3.0, 4.0), Circle(5.0, 5.0, 1.5), Polygon([[6.0, 1.0], [9.0, 2.0], [7.0, 4.5]]))
+    w = World("boxes", (0, 0, 10, 10), obs, (0.5, 0.5, 0.0), (9.5, 9.5))
+    assert w.obstacle_boxes.tolist() == [[1.0, 2.0, 4.0, 6.0], [3.5, 3.5, 6.5, 6.5], [6.0, 1.0, 9.0, 4.5]]
+    assert not w.obstacle_boxes.flags.writeable
+
+
+def test_seen_obstacles_takes_any_iterable_of_candidates():
+    w = World("probe", (0, 0, 10, 10), (Rect(4.0, 4.0, 1.0, 1.0, kind="box"),), (3.0, 4.5, 0.0), (9.0, 9.0))
+    pose = np.array(w.start)
+    ranges = scan(w, pose, LRF(), w.robot.sensor_range)
+    for candidates in ([0], {0}, (i for i in [0]), range(1)):
+        assert seen_obstacles(w, pose, ranges, LRF(), candidates) == {0}
+    assert seen_obstacles(w, pose, ranges, LRF(), set()) == set()
+
+
+@pytest.mark.parametrize("xy, s_min, s_max, message", [
+    ((np.nan, 0.0), 0.0, np.inf, r"xy\[0\] must be a finite number"),
+    ((0.0, np.inf), 0.0, np.inf, r"xy\[1\] must be a finite number"),
+    ((0.0, 0.0), 0.0, -1.0, "must hold a route point"),
+    ((0.0, 0.0), np.nan, 2.0, "must hold a route point"),
+    ((0.0, 0.0), 0.0, np.nan, "must hold a route point"),
+])
+def test_projection_refuses_bad_input(xy, s_min, s_max, message):
+    with pytest.raises(ValueError, match=message):
+        Route([[0.0, 0.0], [3.0, 0.0]]).project(xy, s_min, s_max)
 
 
 def _numpy_clearance(obstacles, P, Q):

@@ -776,5 +776,7 @@ def test_point_obstacle_agrees_with_obstacle_index():
             assert got == -2
         else:
             assert (got == -1) == (k == -1)
-            inside += got >= 0
+            if got >= 0:  # an obstacle that holds the point (with overlaps not necessarily the lowest index)
+                assert w.obstacles[got].contains(np.array([[x, y]]))[0]
+                inside += 1
     assert inside > 100
