@@ -76,8 +76,9 @@ def _smooth(g, kernel, out):
 
 @jit
 def _score(vf, nw, dt, n_h, first, brake_free, v_brake, a_max, bearing, th_end, cap, v_max, weights, smoothing,
-           kernel, dist, admissible, heading, clear, vel, g, smooth):
-    """The window's terms, G and the choice (:func:`evaluate_window`): the flat index of the best sample, -1 if none.
+           kernel, dist, admissible, heading, clear, vel, g, score):
+    """The window's terms, G (``g``, scratch) and the score: the flat index of the best sample, -1 if none
+    (:func:`evaluate_window`; ``score`` is then left unset).
 
     numpy's expressions one sample at a time, in its order: ``dist``, the
     admissibility test, ``heading = 1 - |wrap(bearing - theta_end)| / pi`` (the
@@ -120,12 +121,13 @@ def _score(vf, nw, dt, n_h, first, brake_free, v_brake, a_max, bearing, th_end, 
         if not admissible[i]:
             g[i] = 0.0
     if smoothing:
-        _smooth(g.reshape((k // nw, nw)), kernel, smooth.reshape((k // nw, nw)))
-        g = smooth
+        _smooth(g.reshape((k // nw, nw)), kernel, score.reshape((k // nw, nw)))
+    else:
+        score[:] = g
     best = 0
     for i in range(k):
-        g[i] = g[i] if admissible[i] else -np.inf
-        if g[i] > g[best]:
+        score[i] = score[i] if admissible[i] else -np.inf
+        if score[i] > score[best]:
             best = i
     return best
 
@@ -522,7 +524,6 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
         score = np.full(k, -np.inf)
     else:
         choice, command = (best // nw, best % nw), (float(vf[best]), float(wf[best]))
-        score = score if dwa.smoothing else g
 
     shape = (nv, nw)
     return Window(v=vs, omega=ws, dist=dist.reshape(shape), brake_free=brake_free.reshape(shape),

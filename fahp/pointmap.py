@@ -200,12 +200,11 @@ def window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_si
     n_k = vf.shape[0]
     nw, n = cos_h.shape
     nb = brake_dv.shape[0]
-    if not (math.isfinite(px) and math.isfinite(py)):
-        return False
     # A held sample whose arc length |v| t[s] (no less than its chord |c|: |sinc| <= 1) is below
     # `inside` lies within sqrt(free2) of (px, py) however its coordinates round: free, and not
     # even computed. The slack covers the rounding of sinc, of the chord's product and of the
-    # coordinates (sums with px, py), many times over.
+    # coordinates (sums with px, py), many times over. A non-finite px, py or free2 makes `inside`
+    # NaN or -inf: nothing is skipped, and the first sample reports the pose.
     inside = math.sqrt(free2) * (1.0 - 1e-9) - 1e-12 * (1.0 + abs(px) + abs(py) + reach)
     for k in range(n_k):
         j = k % nw

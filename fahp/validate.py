@@ -222,19 +222,22 @@ def pose(value: Any, name: str, sizes: tuple[int, ...] = (3,)) -> np.ndarray:
     >>> pose([1, 2, 4 * np.pi], "start").tolist()
     [1.0, 2.0, 0.0]
     """
+    arr = None
     if type(value) is np.ndarray and value.dtype == np.float64 and value.ndim == 1 and value.size in sizes:
-        arr = value.copy()  # the loop's own pose, every cycle: the checks below without the per-number calls
-        if all(math.isfinite(v) for v in arr.tolist()):
-            if arr.size == 3 and not -math.pi <= arr[2] < math.pi:
-                arr[2] = wrap_angle(arr[2])
-            return arr
-    layout = " or ".join({2: "[x, y]", 3: "[x, y, heading]"}[s] for s in sizes)
-    if (isinstance(value, (str, bytes, dict, set, frozenset)) or not hasattr(value, "__len__")
-            or np.ma.isMaskedArray(value)):
-        raise InputTypeError(f"{name} must be {layout}, got {_show(value)}")
-    if len(value) not in sizes:
-        raise ValueError(f"{name} must be {layout} ({' or '.join(map(str, sizes))} numbers), got {len(value)} numbers")
-    arr = np.array([finite(v, f"{name}[{i}]") for i, v in enumerate(value)])
+        # The loop's own pose, every cycle: no call per number; a non-finite one goes the general way,
+        # whose message names the entry at fault.
+        arr = value.copy()
+        if not all(math.isfinite(v) for v in arr.tolist()):
+            arr = None
+    if arr is None:
+        layout = " or ".join({2: "[x, y]", 3: "[x, y, heading]"}[s] for s in sizes)
+        if (isinstance(value, (str, bytes, dict, set, frozenset)) or not hasattr(value, "__len__")
+                or np.ma.isMaskedArray(value)):
+            raise InputTypeError(f"{name} must be {layout}, got {_show(value)}")
+        if len(value) not in sizes:
+            raise ValueError(f"{name} must be {layout} ({' or '.join(map(str, sizes))} numbers), "
+                             f"got {len(value)} numbers")
+        arr = np.array([finite(v, f"{name}[{i}]") for i, v in enumerate(value)])
     if arr.size == 3 and not -math.pi <= arr[2] < math.pi:
         arr[2] = wrap_angle(arr[2])
     return arr

@@ -557,7 +557,7 @@ def test_scoring_is_the_numpy_formulation_bit_for_bit():
         for got, expected in zip((dist, admissible, heading, clear, vel), want[1:6]):
             assert np.array_equal(bits(got), bits(expected))
         if best >= 0:
-            assert np.array_equal(bits(score if args[-1] else g), bits(want[6]))
+            assert np.array_equal(bits(score), bits(want[6]))
 
 
 @pytest.mark.parametrize("pose", [(np.nan, 1.0, 0.0), (1.0, np.inf, 0.0), (1.0, 1.0, np.nan)])
