@@ -286,19 +286,84 @@ def _forced_d(paper5) -> list[float]:
     return sorted(first.loc[first["alternative"] == fitted, "d"].round(2))
 
 
+#: Notebooks a parallel ``reproduce`` starts first, in this order: the benchmark (08) and the placements
+#: with Table 8 (07) are three quarters of its time, so the short ones fill the cores round them.
+_LONGEST_FIRST = ("08-", "07-")
+
+
+def _longest_first(nbs):
+    """``nbs`` with the :data:`_LONGEST_FIRST` notebooks moved to the front, the rest in their order."""
+    rank = {p: next((i for i, s in enumerate(_LONGEST_FIRST) if p.name.startswith(s)), len(_LONGEST_FIRST))
+            for p in nbs}
+    return sorted(nbs, key=rank.__getitem__)
+
+
+def _usable_cpus() -> int:
+    """The CPUs this process may run on (its affinity mask where the OS has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _timed_execute(nb, timeout: int) -> float:
+    t0 = time.perf_counter()
+    _execute(nb, timeout)
+    return time.perf_counter() - t0
+
+
+def _run_notebooks(nbs, jobs: int, timeout: int) -> None:
+    """Execute ``nbs``, ``jobs`` at a time (each in its own kernel), longest first; one line per notebook.
+
+    With ``jobs`` > 1 a line is printed as a notebook finishes, its time the wall time it took
+    beside the others. On a failure no further notebook is started; the running ones finish, then
+    the first failure is raised.
+    """
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+    n = len(nbs)
+    if jobs == 1:
+        for k, nb in enumerate(nbs, 1):
+            print(f"[{k}/{n}] {nb.name} ...", end=" ", flush=True)
+            try:
+                seconds = _timed_execute(nb, timeout)
+            except CliError:
+                print("FAILED", flush=True)
+                raise
+            print(f"ok ({seconds:.1f} s)", flush=True)
+        return
+    print(f"running {n} notebooks, {jobs} at a time", flush=True)
+    failure, done = None, 0
+    queue = list(_longest_first(nbs))
+    with ThreadPoolExecutor(jobs) as pool:
+        running = {}
+        while queue or running:
+            while queue and len(running) < jobs and failure is None:
+                nb = queue.pop(0)
+                running[pool.submit(_timed_execute, nb, timeout)] = nb
+            if not running:
+                break
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                nb = running.pop(fut)
+                done += 1
+                try:
+                    print(f"[{done}/{n}] {nb.name} ok ({fut.result():.1f} s)", flush=True)
+                except CliError as e:
+                    print(f"[{done}/{n}] {nb.name} FAILED", flush=True)
+                    failure = failure or e
+    if failure is not None:
+        raise failure
+
+
 def _cmd_reproduce(args) -> int:
     nbs = _notebooks(args.only)
+    jobs = min(len(nbs), _usable_cpus()) if args.jobs is None else args.jobs
+    if jobs < 1:
+        raise CliError(f"--jobs must be >= 1, got {args.jobs}")
     paths.RESULTS.mkdir(parents=True, exist_ok=True)
     paths.FIGURES.mkdir(parents=True, exist_ok=True)
-    for k, nb in enumerate(nbs, 1):
-        t0 = time.perf_counter()
-        print(f"[{k}/{len(nbs)}] {nb.name} ...", end=" ", flush=True)
-        try:
-            _execute(nb, args.timeout)
-        except CliError:
-            print("FAILED", flush=True)
-            raise
-        print(f"ok ({time.perf_counter() - t0:.1f} s)", flush=True)
+    _run_notebooks(nbs, min(jobs, len(nbs)), args.timeout)
     print("Paper vs reproduced:")
     for line in _summary():
         print("  " + line)
@@ -309,9 +374,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m fahp", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
 
-    r = sub.add_parser("reproduce", help="execute the notebooks in order and regenerate every figure and table")
+    r = sub.add_parser("reproduce", help="execute every notebook (several at once, the longest first) and regenerate every figure and table")
     r.add_argument("--only", nargs="*", metavar="NN", help="run only notebooks whose name starts with these prefixes")
     r.add_argument("--timeout", type=int, default=1800, help="per-cell timeout [s] (default 1800)")
+    r.add_argument("--jobs", type=int, default=None,
+                   help="notebooks executed at once, each in its own kernel (default: one per usable CPU); "
+                        "the outputs are the same whatever the number")
     r.set_defaults(func=_cmd_reproduce)
 
     w = sub.add_parser("weights", help="AHP or fuzzy-AHP weights and the consistency ratio of a judgement matrix")

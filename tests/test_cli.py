@@ -139,3 +139,81 @@ def test_docs_cli_lists_every_status_the_code_sets():
     documented = set(re.findall(r"^\| `([a-z_-]+)` \|", table, flags=re.M))
     assert {"reached", "blocked", "looping", "max_steps", "no_route", "e-stop"} <= code
     assert documented == code
+
+
+# --- reproduce: the notebook scheduler, with the kernel replaced by a fake (real execution: nbmake, .ci/run) ---
+
+def _fake_notebooks(tmp_path, monkeypatch, fail=()):
+    """Seven empty notebooks in tmp_path and an _execute that records the order they start in."""
+    import threading
+    import time
+
+    from fahp import cli
+
+    names = ["01-a", "02-b", "03-c", "07-comparison", "08-benchmark", "09-speed", "10-x"]
+    for n in names:
+        (tmp_path / f"{n}.ipynb").write_text("{}")
+    started, lock = [], threading.Lock()
+
+    def fake(path, timeout):
+        with lock:
+            started.append(path.name[:2])
+        if path.name[:2] in fail:  # at once, while the others are still running
+            raise cli.CliError(f"{path.name}: cell 3 failed: ZeroDivisionError")
+        time.sleep(0.2)
+
+    monkeypatch.setattr(cli.paths, "NOTEBOOKS", tmp_path)
+    monkeypatch.setattr(cli.paths, "RESULTS", tmp_path / "results")
+    monkeypatch.setattr(cli.paths, "FIGURES", tmp_path / "figures")
+    monkeypatch.setattr(cli, "_execute", fake)
+    return cli, started
+
+
+@pytest.mark.parametrize("jobs", [2, 3])
+def test_reproduce_runs_every_notebook_once_longest_first(tmp_path, monkeypatch, capsys, jobs):
+    cli, started = _fake_notebooks(tmp_path, monkeypatch)
+    assert cli.main(["reproduce", "--jobs", str(jobs)]) == 0
+    assert sorted(started) == ["01", "02", "03", "07", "08", "09", "10"]
+    assert set(started[:2]) == {"07", "08"}  # submitted first; their threads may start in either order
+    out = capsys.readouterr().out
+    assert f"running 7 notebooks, {jobs} at a time" in out
+    assert [line.split("]")[0] for line in out.splitlines() if line.startswith("[")] == [f"[{k}/7" for k in range(1, 8)]
+
+
+def test_reproduce_serial_keeps_the_numbered_order(tmp_path, monkeypatch, capsys):
+    cli, started = _fake_notebooks(tmp_path, monkeypatch)
+    assert cli.main(["reproduce", "--jobs", "1", "--only", "09", "01", "08"]) == 0
+    assert started == ["01", "08", "09"]
+    assert "[2/3] 08-benchmark.ipynb ... ok (" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_reproduce_failure_is_one_line_and_starts_nothing_more(tmp_path, monkeypatch, capsys, jobs):
+    cli, started = _fake_notebooks(tmp_path, monkeypatch, fail=("08",))
+    assert cli.main(["reproduce", "--jobs", str(jobs)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["error: 08-benchmark.ipynb: cell 3 failed: ZeroDivisionError"]
+    # Serially 08 comes after 01-07 and stops the run; in parallel it starts first, beside 07, and
+    # nothing more is started once it has failed (07, still running, finishes).
+    if jobs == 1:
+        assert started == ["01", "02", "03", "07", "08"]
+    else:
+        assert sorted(started) == ["07", "08"]
+
+
+@pytest.mark.parametrize("jobs", ["0", "-3"])
+def test_reproduce_refuses_a_bad_job_count(tmp_path, monkeypatch, capsys, jobs):
+    cli, started = _fake_notebooks(tmp_path, monkeypatch)
+    assert cli.main(["reproduce", "--jobs", jobs]) == 2
+    assert capsys.readouterr().err.strip() == f"error: --jobs must be >= 1, got {jobs}"
+    assert started == []
+
+
+def test_longest_first_moves_only_the_long_notebooks():
+    from pathlib import Path
+
+    from fahp import cli
+
+    nbs = [Path(f"{n}.ipynb") for n in ("01-a", "02-b", "07-c", "08-d", "09-e")]
+    assert [p.name[:2] for p in cli._longest_first(nbs)] == ["08", "07", "01", "02", "09"]
+    assert [p.name[:2] for p in cli._longest_first(nbs[:2])] == ["01", "02"]
