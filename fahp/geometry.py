@@ -5,8 +5,9 @@ wrapping, polygon outlines, signed area and simplicity, the even-odd
 crossing test, point-segment and segment-segment distances and proper
 crossings. They broadcast over leading axes and do not validate their
 inputs (the callers do, once); lengths are in metres, angles in radians.
-Two compiled loops give the distances of many segment pairs in these
-functions' arithmetic: :func:`segments_gap` and :func:`segments_blocked`.
+Compiled loops give the distances of many point-segment and segment pairs in
+these functions' arithmetic: :func:`points_nearest`, :func:`segments_nearest`,
+:func:`segments_gap` and :func:`segments_blocked`.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ __all__ = [
     "proper_crossings",
     "point_segment_distance",
     "segment_distance",
+    "points_nearest",
+    "segments_nearest",
     "segments_gap",
     "segments_blocked",
 ]
@@ -266,6 +269,67 @@ def _point_segment(px, py, ax, ay, ex, ey):
     t = t if t > 0.0 else 0.0  # np.clip(t, 0, 1): a maximum, then a minimum
     t = t if t < 1.0 else 1.0
     return math.hypot(wx - t * ex, wy - t * ey)
+
+
+@jit
+def points_nearest(P, A, E, C, dist, index):
+    """``dist[i]``, ``index[i]``: the least distance from the point P[i] to the segments A[j] -> A[j] + E[j]
+    (:func:`point_segment_distance`) and to the circle outlines C[k] (``|hypot(P[i] - C[k, :2]) - C[k, 2]|``),
+    and the index of the first least: j, or ``len(A) + k``; inf and -1 if there are neither.
+
+    ``numpy.argmin`` over those functions' columns, edges first, bit for bit (a test holds it to them).
+    """
+    n_a = A.shape[0]
+    for i in range(P.shape[0]):
+        px, py = P[i, 0], P[i, 1]
+        best, arg = math.inf, -1
+        for j in range(n_a):
+            d = _point_segment(px, py, A[j, 0], A[j, 1], E[j, 0], E[j, 1])
+            if arg < 0 or d < best:
+                best, arg = d, j
+        for k in range(C.shape[0]):
+            d = abs(math.hypot(px - C[k, 0], py - C[k, 1]) - C[k, 2])
+            if arg < 0 or d < best:
+                best, arg = d, n_a + k
+        dist[i] = best
+        index[i] = arg
+
+
+@jit
+def segments_nearest(P, D, A, E, C, dist, index):
+    """``dist[i]``, ``index[i]``: the least distance from the segment P[i] -> P[i] + D[i] to the segments
+    A[j] -> A[j] + E[j] (:func:`segment_distance`, 0 where they cross) and to the discs C[k] (from the
+    centre to the segment less the radius, at least 0), and the index of the first least: j, or
+    ``len(A) + k``; inf and -1 if there are neither.
+
+    ``numpy.argmin`` over those functions' columns, edges first, bit for bit (a test holds it to them;
+    a minimum does not depend on the order its terms are taken in, so the fan case of
+    :func:`segment_distance` gives the same numbers). The segment-segment distance is written out, as
+    numba inlines one level only.
+    """
+    n_a = A.shape[0]
+    for i in range(P.shape[0]):
+        px, py, dx, dy = P[i, 0], P[i, 1], D[i, 0], D[i, 1]
+        best, arg = math.inf, -1
+        for j in range(n_a):
+            ax, ay, ex, ey = A[j, 0], A[j, 1], E[j, 0], E[j, 1]
+            d = min(min(min(_point_segment(px, py, ax, ay, ex, ey), _point_segment(px + dx, py + dy, ax, ay, ex, ey)),
+                        _point_segment(ax, ay, px, py, dx, dy)), _point_segment(ax + ex, ay + ey, px, py, dx, dy))
+            o1 = ex * (py - ay) - ey * (px - ax)  # proper_crossings' four cross products
+            o2 = ex * (py + dy - ay) - ey * (px + dx - ax)
+            o3 = dx * (ay - py) - dy * (ax - px)
+            o4 = dx * (ay + ey - py) - dy * (ax + ex - px)
+            if o1 * o2 < 0 and o3 * o4 < 0:
+                d = 0.0
+            if arg < 0 or d < best:
+                best, arg = d, j
+        for k in range(C.shape[0]):
+            d = _point_segment(C[k, 0], C[k, 1], px, py, dx, dy) - C[k, 2]
+            d = d if d > 0.0 else 0.0  # np.maximum(d, 0.0)
+            if arg < 0 or d < best:
+                best, arg = d, n_a + k
+        dist[i] = best
+        index[i] = arg
 
 
 @jit

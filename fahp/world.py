@@ -59,10 +59,10 @@ from .compiled import inline, jit
 from .geometry import (
     check_simple_polygon,
     crossing_parity,
-    point_segment_distance,
     points_in_polygon,
+    points_nearest,
     polygon_edges,
-    segment_distance,
+    segments_nearest,
     signed_area,
 )
 
@@ -1000,15 +1000,10 @@ def _nearest_surface(world: World, p: np.ndarray) -> tuple[np.ndarray, np.ndarra
     owner : ndarray of int, shape (N,)
         Obstacle index of the nearest surface, -1 for a wall.
     """
-    seg = world.segments
-    a, e = seg[:, 0], seg[:, 1] - seg[:, 0]
-    d_seg = point_segment_distance(p[:, None, :], a[None], e[None])
-    c = world.circles
-    d_circ = np.abs(np.hypot(p[:, 0:1] - c[:, 0], p[:, 1:2] - c[:, 1]) - c[:, 2])
-    d = np.concatenate([d_seg, d_circ], axis=1)
-    owners = np.concatenate([world.segment_owner, world.circle_owner])
-    k = np.argmin(d, axis=1)
-    return d[np.arange(len(p)), k], owners[k]
+    a, e, _, _, _ = world.segment_geometry
+    dist, k = np.empty(len(p)), np.empty(len(p), dtype=np.int64)
+    points_nearest(np.ascontiguousarray(p), a, e, world.circles, dist, k)  # argmin over edges, then circles
+    return dist, np.concatenate([world.segment_owner, world.circle_owner])[k]
 
 
 def clearance(world: World, points) -> np.ndarray:
@@ -1050,23 +1045,19 @@ def _segments_clearance(world: World, P: np.ndarray, Q: np.ndarray, keep=None) -
     endpoint distances). ``keep`` = (segment mask, circle mask) restricts the
     edges and circles considered (see ``cap`` in :func:`segments_clearance`).
     """
-    D = Q - P
-    seg = world.segments if keep is None else world.segments[keep[0]]
-    a, e = seg[None, :, 0], (seg[:, 1] - seg[:, 0])[None]
-    p, d = P[:, None, :], D[:, None, :]
-    d_seg = segment_distance(p, d, a, e)
-    c = world.circles if keep is None else world.circles[keep[1]]
-    # Distance to a solid disc: from the centre to the segment, less r.
-    d_circ = np.maximum(point_segment_distance(c[None, :, :2], p, d) - c[None, :, 2], 0.0)
-    dist_all = np.concatenate([d_seg, d_circ], axis=1)
-    if keep is None:
-        owners = np.concatenate([world.segment_owner, world.circle_owner])
-    else:
+    P = np.ascontiguousarray(P)
+    a, e, _, _, _ = world.segment_geometry
+    c = world.circles
+    owners = np.concatenate([world.segment_owner, world.circle_owner])
+    if keep is not None:
+        a, e, c = a[keep[0]], e[keep[0]], c[keep[1]]
         owners = np.concatenate([world.segment_owner[keep[0]], world.circle_owner[keep[1]]])
-    if dist_all.shape[1] == 0:  # everything culled: only the endpoint tests below remain
-        dist_all, owners = np.full((len(P), 1), np.inf), np.array([-1])
-    k = np.argmin(dist_all, axis=1)
-    dist, owner = dist_all[np.arange(len(P)), k], owners[k]
+    # Per segment the least segment_distance to the edges and distance to the solid discs (from the
+    # centre to the segment, less r, at least 0), and its argmin; inf and -1 if everything was culled
+    # (only the endpoint tests below remain).
+    dist, k = np.empty(len(P)), np.empty(len(P), dtype=np.int64)
+    segments_nearest(P, Q - P, a, e, c, dist, k)
+    owner = np.append(owners, -1)[k]  # k = -1 (nothing left): owner -1
     # Endpoints inside an obstacle cover segments lying wholly inside one
     # (both ends tested in one call; a fan's common start once).
     n = len(P)

@@ -780,3 +780,106 @@ def test_point_obstacle_agrees_with_obstacle_index():
                 assert w.obstacles[got].contains(np.array([[x, y]]))[0]
                 inside += 1
     assert inside > 100
+
+
+# --- the compiled nearest-surface loops against the numpy formulation they replaced (the oracles) ---
+
+def _numpy_nearest_surface(w, p):
+    from fahp.geometry import point_segment_distance
+
+    seg = w.segments
+    a, e = seg[:, 0], seg[:, 1] - seg[:, 0]
+    d_seg = point_segment_distance(p[:, None, :], a[None], e[None])
+    c = w.circles
+    d_circ = np.abs(np.hypot(p[:, 0:1] - c[:, 0], p[:, 1:2] - c[:, 1]) - c[:, 2])
+    d = np.concatenate([d_seg, d_circ], axis=1)
+    k = np.argmin(d, axis=1)
+    return d[np.arange(len(p)), k], np.concatenate([w.segment_owner, w.circle_owner])[k]
+
+
+def _numpy_segments_nearest(w, P, Q, keep=None):
+    from fahp.geometry import point_segment_distance, segment_distance
+
+    D = Q - P
+    seg = w.segments if keep is None else w.segments[keep[0]]
+    p, d = P[:, None, :], D[:, None, :]
+    d_seg = segment_distance(p, d, seg[None, :, 0], (seg[:, 1] - seg[:, 0])[None])
+    c = w.circles if keep is None else w.circles[keep[1]]
+    d_circ = np.maximum(point_segment_distance(c[None, :, :2], p, d) - c[None, :, 2], 0.0)
+    dist_all = np.concatenate([d_seg, d_circ], axis=1)
+    owners = np.concatenate([w.segment_owner, w.circle_owner]) if keep is None else \
+        np.concatenate([w.segment_owner[keep[0]], w.circle_owner[keep[1]]])
+    if dist_all.shape[1] == 0:
+        return np.full(len(P), np.inf), np.full(len(P), -1)
+    k = np.argmin(dist_all, axis=1)
+    return dist_all[np.arange(len(P)), k], owners[k]
+
+
+def _oracle_worlds():
+    from fahp.factory import load_cluttered_factory
+    from fahp.generate import generate_world
+
+    return (load_cluttered_factory(), generate_world(3), generate_world(7, kind="dense"),
+            World("empty", (0, 0, 4, 3), (), (1, 1, 0), (3, 2)))
+
+
+def test_nearest_surface_is_the_numpy_formulation_bit_for_bit():
+    from fahp.world import _nearest_surface
+
+    rng = np.random.default_rng(11)
+    for w in _oracle_worlds():
+        x0, y0, x1, y1 = w.bounds
+        p = np.column_stack([rng.uniform(x0 - 1, x1 + 1, 4000), rng.uniform(y0 - 1, y1 + 1, 4000)])
+        p[:300] = w.segments[rng.integers(w.edge_count, size=300), 0]  # on corners: ties between two edges
+        if len(w.circles):
+            c = w.circles[rng.integers(len(w.circles), size=200)]
+            p[300:500] = c[:, :2] + np.column_stack([c[:, 2], np.zeros(200)])  # on outlines
+        got, want = _nearest_surface(w, p), _numpy_nearest_surface(w, p)
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+
+
+def test_segments_nearest_is_the_numpy_formulation_bit_for_bit():
+    from fahp.geometry import segments_nearest
+
+    rng = np.random.default_rng(12)
+    for w in _oracle_worlds():
+        x0, y0, x1, y1 = w.bounds
+        P = np.column_stack([rng.uniform(x0, x1, 3000), rng.uniform(y0, y1, 3000)])
+        Q = P + rng.normal(0, 1.5, P.shape)
+        corners = w.segments[:, 0]
+        P[:400] = corners[rng.integers(len(corners), size=400)] + [0.3, 0.0]  # touching, crossing, ties
+        Q[400:700] = corners[rng.integers(len(corners), size=300)]
+        Q[700:800] = P[700:800]  # points
+        P[800:1000] = P[800]  # a fan
+        keeps = [None, (rng.random(w.edge_count) < 0.5, rng.random(len(w.circles)) < 0.5),
+                 (np.zeros(w.edge_count, bool), np.zeros(len(w.circles), bool))]  # everything culled
+        for keep in keeps:
+            a, e, _, _, _ = w.segment_geometry  # as world._segments_clearance passes them
+            c, owners = w.circles, np.concatenate([w.segment_owner, w.circle_owner])
+            if keep is not None:
+                a, e, c = a[keep[0]], e[keep[0]], c[keep[1]]
+                owners = np.concatenate([w.segment_owner[keep[0]], w.circle_owner[keep[1]]])
+            dist, k = np.empty(len(P)), np.empty(len(P), dtype=np.int64)
+            segments_nearest(P, Q - P, a, e, c, dist, k)
+            want_d, want_o = _numpy_segments_nearest(w, P, Q, keep)
+            assert np.array_equal(dist, want_d)
+            assert np.array_equal(np.append(owners, -1)[k], want_o)
+            if keep is None:
+                assert 0.05 < (dist == 0).mean() < 0.95  # crossing and clear segments both tested
+
+
+def test_nearest_loops_with_nothing_to_measure():
+    from fahp.geometry import points_nearest, segments_nearest
+
+    none = np.empty((0, 2))
+    d, k = np.empty(2), np.empty(2, dtype=np.int64)
+    points_nearest(np.ones((2, 2)), none, none, np.empty((0, 3)), d, k)
+    assert np.all(d == np.inf) and np.all(k == -1)
+    segments_nearest(np.ones((2, 2)), np.ones((2, 2)), none, none, np.empty((0, 3)), d, k)
+    assert np.all(d == np.inf) and np.all(k == -1)
+    # one edge, one disc, hand-computed: the unit segment (0,0)->(1,0), the disc at (3, 0) of radius 0.5
+    A, E, C = np.array([[0.0, 0.0]]), np.array([[1.0, 0.0]]), np.array([[3.0, 0.0, 0.5]])
+    points_nearest(np.array([[1.5, 0.0], [2.8, 0.0]]), A, E, C, d, k)  # 0.5 from the edge, 1.0 from the outline
+    assert d.tolist() == [0.5, pytest.approx(0.3)] and k.tolist() == [0, 1]
+    segments_nearest(np.array([[0.5, -1.0], [2.0, 1.0]]), np.array([[0.0, 2.0], [0.0, 1.0]]), A, E, C, d, k)
+    assert d.tolist() == [0.0, pytest.approx(np.hypot(1.0, 1.0) - 0.5)] and k.tolist() == [0, 1]
