@@ -164,20 +164,31 @@ def _fresh(table, keys, fresh, sentinel_seen):
 
 
 @_jit
-def _stamp(ij, has_point, state, outer, inner):
-    """Mark the grid cells ``ij`` (K, 2) as holding points and raise the states round each new one:
-    1 (undecided) over the ``outer`` offsets, 2 (blocked) over the ``inner`` ones."""
+def _stamp(pts, state, x0, y0, cell, inner, outer):
+    """Raise the grid states round each point of ``pts`` (K, 2): 2 (blocked) on the cells whose centre
+    ``(x0 + (i + 1/2) cell, y0 + (j + 1/2) cell)`` is closer than ``inner`` to it, 1 (undecided) on the
+    others closer than ``outer``."""
     n0, n1 = state.shape
-    for k in range(ij.shape[0]):
-        i, j = ij[k, 0], ij[k, 1]
-        if has_point[i, j]:
-            continue
-        has_point[i, j] = True
-        for offsets, value in ((outer, 1), (inner, 2)):
-            for m in range(offsets.shape[0]):
-                a, b = i + offsets[m, 0], j + offsets[m, 1]
-                if 0 <= a < n0 and 0 <= b < n1 and state[a, b] < value:
-                    state[a, b] = value
+    inner2, outer2 = inner * inner, outer * outer
+    for k in range(pts.shape[0]):
+        px, py = pts[k, 0], pts[k, 1]
+        # every cell whose centre is within `outer` of the point, and a row more on each side
+        i0 = max(int(math.floor((px - outer - x0) / cell - 0.5)) - 1, 0)
+        i1 = min(int(math.ceil((px + outer - x0) / cell - 0.5)) + 1, n0 - 1)
+        j0 = max(int(math.floor((py - outer - y0) / cell - 0.5)) - 1, 0)
+        j1 = min(int(math.ceil((py + outer - y0) / cell - 0.5)) + 1, n1 - 1)
+        for i in range(i0, i1 + 1):
+            dx = x0 + (i + 0.5) * cell - px
+            dx2 = dx * dx
+            if dx2 >= outer2:
+                continue
+            for j in range(j0, j1 + 1):
+                dy = y0 + (j + 0.5) * cell - py
+                d2 = dx2 + dy * dy
+                if d2 < inner2:
+                    state[i, j] = 2
+                elif d2 < outer2 and state[i, j] == 0:
+                    state[i, j] = 1
 
 
 @_jit
@@ -265,12 +276,13 @@ class PointMap:
     Points are kept one per 1 cm cell (the first seen) and never forgotten
     (the world is static). Clearance queries are *exact* with respect to the
     kept points; the grid only accelerates them. Every 2 cm grid cell is
-    classified against the cells holding points: a sample in a cell whose
-    centre is at least ``clearance + cell*sqrt(2)`` from every point cell's
-    centre is surely free, one within ``clearance - cell*sqrt(2)`` of some
-    point cell's centre is surely blocked, and only samples in between (a
-    ring about 6 cm wide around the obstacles) are measured, against the
-    points of the :attr:`BUCKET` buckets within reach.
+    classified against the points: a sample in a cell whose centre is at
+    least ``clearance + cell/sqrt(2)`` from every point is surely free (no
+    position in the cell comes within the clearance), one whose centre is
+    within ``clearance - cell/sqrt(2)`` of some point surely blocked (a small
+    slack for rounding aside), and only samples in between (a ring about
+    3 cm wide around the obstacles) are measured, against the points of the
+    :attr:`BUCKET` buckets within reach.
 
     Parameters
     ----------
@@ -312,15 +324,14 @@ class PointMap:
         self.origin = np.array([xmin - pad, ymin - pad])
         self.shape = (int(math.ceil((xmax - xmin + 2 * pad) / self.cell)) + 1,
                       int(math.ceil((ymax - ymin + 2 * pad) / self.cell)) + 1)
-        self._has_point = np.zeros(self.shape, dtype=bool)
         # Per cell: 0 surely free, 1 undecided (ring), 2 surely blocked.
         self._state = np.zeros(self.shape, dtype=np.uint8)
-        slack = self.cell * math.sqrt(2.0)
-        n = int(math.ceil((self.clearance + slack) / self.cell))
-        oi, oj = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1), indexing="ij")
-        r = self.cell * np.hypot(oi, oj)
-        self._outer_off = np.column_stack([oi[r < self.clearance + slack], oj[r < self.clearance + slack]])
-        self._inner_off = np.column_stack([oi[r < self.clearance - slack], oj[r < self.clearance - slack]])
+        # Every position in a cell lies within half its diagonal of its centre. The slack beyond that
+        # (1e-6 of it, and 1e-12 of the coordinates' size) covers the rounding of the centres, of the
+        # cell a position is read in and of the exact distances, by orders of magnitude.
+        half = 0.5 * math.sqrt(2.0) * self.cell * (1.0 + 1e-6) + 1e-12 * (
+            1.0 + abs(self.origin[0]) + abs(self.origin[1]) + self.cell * sum(self.shape))
+        self._inner, self._outer = self.clearance - half, self.clearance + half
         self._table = np.full(1024, _EMPTY, dtype=np.int64)  # the 1 cm cells holding a kept point
         self._n_keys = 0
         self._sentinel_seen = np.zeros(1, dtype=bool)  # the cell whose key is the table's empty marker
@@ -381,8 +392,7 @@ class PointMap:
             return
         new = pts[fresh]  # the first point of each new cell, in the order given
         self._store(new)
-        _stamp(np.floor((new - self.origin) / self.cell).astype(np.int64), self._has_point, self._state,
-               self._outer_off, self._inner_off)
+        _stamp(new, self._state, float(self.origin[0]), float(self.origin[1]), self.cell, self._inner, self._outer)
 
     def _grow_table(self, n: int) -> None:
         """A key table for at least ``n`` keys at most half full, holding the keys so far."""

@@ -190,3 +190,25 @@ def test_the_cell_whose_key_is_the_tables_empty_marker_is_kept_once():
     for _ in range(3):
         pm.add([[-21474836.475, 0.005]])
     assert len(pm.points) == 1
+
+
+def test_grid_verdicts_hold_to_the_cell_corners_and_leave_a_3cm_ring():
+    # Stamped from the exact points: a cell is free (0) or blocked (2) only if every position in it
+    # is; undecided (1) is the ring of cells the clearance circle crosses, half a diagonal either
+    # side: 4 pi R (cell / sqrt 2) / cell^2 = 155 cells round one point (311 when the stamp was
+    # measured between cell centres).
+    pm = PointMap((0, 0, 3, 3), 0.35)
+    point = np.array([1.5037, 1.4962])
+    pm.add(point[None])
+    x0, y0, cell = pm.origin[0], pm.origin[1], pm.cell
+    i = np.arange(int((1.0 - x0) / cell), int((2.0 - x0) / cell))
+    undecided = 0
+    for fx, fy in ((0.5, 0.5), (0.0, 0.0), (1 - 1e-9, 0.0), (0.0, 1 - 1e-9), (1 - 1e-9, 1 - 1e-9), (0.5, 0.0)):
+        xs, ys = x0 + (i + fx) * cell, y0 + (i + fy) * cell
+        for x in xs:
+            for y in ys:
+                v = pm.verdict(x, y, 0.35)
+                d = math.hypot(x - point[0], y - point[1])
+                assert (v != 0 or d >= 0.35) and (v != 2 or d < 0.35), (x, y, v, d)
+                undecided += (fx, fy) == (0.5, 0.5) and v == 1
+    assert 140 <= undecided <= 170
