@@ -378,32 +378,60 @@ class _Geometry(NamedTuple):
     brake_sinc: np.ndarray  # (nw, nb): sinc of each braking step's half turn, per omega
 
 
+@jit
+def _omega_tables(ws, t, alpha_max, dt, half, sinc, brake_th, brake_half, brake_sinc):
+    """The per-yaw-rate tables of :func:`_window_geometry`, numpy's expressions element by element.
+
+    ``half[j, s - 1] = ws[j] (0.5 t[s])`` and its :func:`_sinc` for the samples s = 1..n_h
+    (``numpy.multiply.outer(ws, 0.5 t)``); per braking step k the yaw rate
+    ``sign(w) max(0, |w| - (k alpha_max) dt)`` times dt, summed from 0 into ``brake_th``
+    (``numpy.cumsum``'s order), its half (``brake_half``) and that half's sinc. numba's ``np.sin``
+    calls the libm numpy's float64 loop calls (a test compares them on this machine).
+    """
+    nb = brake_half.shape[1]
+    for j in range(ws.shape[0]):
+        w = ws[j]
+        for s in range(1, t.shape[0]):
+            x = w * (0.5 * t[s])
+            half[j, s - 1] = x
+            sinc[j, s - 1] = np.sin(x) / x if x != 0 else 1.0
+        sign = 1.0 if w > 0 else (-1.0 if w < 0 else 0.0)  # np.sign: 0.0 for either zero
+        brake_th[j, 0] = 0.0
+        turned = 0.0
+        for k in range(nb):
+            rest = abs(w) - k * alpha_max * dt
+            d = sign * (rest if rest > 0.0 else 0.0) * dt  # np.maximum(0.0, rest): |w| is never -0.0
+            turned = d if k == 0 else turned + d
+            brake_th[j, k + 1] = turned
+            h = 0.5 * d
+            brake_half[j, k] = h
+            brake_sinc[j, k] = np.sin(h) / h if h != 0 else 1.0
+
+
 @lru_cache(maxsize=16)
 def _window_geometry(dwa: DWA, v0: float, w0: float, sign_v: float, sign_w: float) -> _Geometry:
     """The velocity-only part of :func:`evaluate_window`, cached (the robot often keeps its velocity).
 
     The same expressions as :func:`window_samples`, :func:`_held` and
-    :func:`rollout`, evaluated once per current velocity; the pose-dependent
-    rest is done per decision, so every number is the one those functions
-    give. ``sign_v``, ``sign_w`` keep +0.0 and -0.0 apart in the cache key.
+    :func:`rollout` (the per-yaw-rate ones in :func:`_omega_tables`),
+    evaluated once per current velocity; the pose-dependent rest is done per
+    decision, so every number is the one those functions give. ``sign_v``,
+    ``sign_w`` keep +0.0 and -0.0 apart in the cache key.
     """
     lim, dt = dwa.limits, dwa.dt
     vs, ws = window_samples(dwa, v0, w0)
-    nv = vs.size
-    vf, wf = np.repeat(vs, ws.size), np.tile(ws, nv)  # the grid (vs[k // nw], ws[k % nw]), flattened
-    n_h = dwa.horizon_steps
+    nv, nw = vs.size, ws.size
+    vf, wf = np.repeat(vs, nw), np.tile(ws, nv)  # the grid (vs[k // nw], ws[k % nw]), flattened
+    n_h, nb = dwa.horizon_steps, dwa.brake_steps
     t = np.arange(n_h + 1) * dt
     # What depends on omega alone is kept per omega; :func:`fahp.pointmap.window_hits` forms the products with
     # the speeds (v t times sinc, as rollout and _held multiply them).
-    half = np.multiply.outer(ws, 0.5 * t)
-    k = np.arange(dwa.brake_steps)
-    w_tail = np.sign(ws)[:, None] * np.maximum(0.0, np.abs(ws)[:, None] - k * lim.alpha_max * dt)
-    dth = w_tail * dt
-    brake_th = np.concatenate([np.zeros((ws.size, 1)), np.cumsum(dth, axis=1)], axis=1)
-    geometry = _Geometry(vs, ws, vf, wf, braking_command(v0, w0, lim, dt),
-                         np.ascontiguousarray(half[:, 1:]), t[1:], np.ascontiguousarray(_sinc(half)[:, 1:]),
-                         max(dwa.clearance_cap, lim.v_max**2 / (2.0 * lim.a_max)), brake_th, 0.5 * dth,
-                         k * lim.a_max * dt, _sinc(0.5 * dth))
+    half, sinc = np.empty((nw, n_h)), np.empty((nw, n_h))
+    brake_th, brake_half, brake_sinc = np.empty((nw, nb + 1)), np.empty((nw, nb)), np.empty((nw, nb))
+    _omega_tables(ws, t, lim.alpha_max, dt, half, sinc, brake_th, brake_half, brake_sinc)
+    geometry = _Geometry(vs, ws, vf, wf, braking_command(v0, w0, lim, dt), half, t[1:], sinc,
+                         max(dwa.clearance_cap, lim.v_max**2 / (2.0 * lim.a_max)), brake_th, brake_half,
+                         np.arange(nb) * lim.a_max * dt, brake_sinc)
     for a in geometry:
         if isinstance(a, np.ndarray):
             a.setflags(write=False)

@@ -133,6 +133,18 @@ def _blocked(xy, required, state, answers, gx0, gy0, cell, pts, head, nxt, bx0, 
         out[i] = v == 2 or (v == 1 and closer(x, y, required, pts, head, nxt, bx0, by0, size))
 
 
+@_jit
+def _on_grid(pts, x0, y0, cell, n0, n1):
+    """Whether every point is finite with ``(p - origin) / cell`` in [1, n - 1) on both axes
+    (:meth:`PointMap.add`'s check: its stamp and its buckets stay inside the arrays)."""
+    for k in range(pts.shape[0]):
+        ux = (pts[k, 0] - x0) / cell
+        uy = (pts[k, 1] - y0) / cell
+        if not (ux >= 1.0 and uy >= 1.0 and ux < n0 - 1 and uy < n1 - 1):  # NaN fails, and so does inf
+            return False
+    return True
+
+
 _EMPTY = np.iinfo(np.int64).min  #: an empty slot of the key table
 
 
@@ -379,8 +391,7 @@ class PointMap:
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if len(pts) == 0:
             return
-        u = (pts - self.origin) / self.cell
-        if not (np.all(np.isfinite(u)) and u.min() >= 1 and np.all(u.max(axis=0) < np.array(self.shape) - 1)):
+        if not _on_grid(pts, float(self.origin[0]), float(self.origin[1]), self.cell, *self.shape):
             raise ValueError("points must be finite and lie within the map's bounds")
         cells = np.floor(pts / self.KEEP_CELL).astype(np.int64)
         key = cells[:, 0] * 4_294_967_296 + cells[:, 1]

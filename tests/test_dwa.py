@@ -596,3 +596,34 @@ def test_window_refuses_a_negative_or_non_finite_velocity(velocity):
     """The robot does not reverse (the dynamic window starts at v >= 0); a negative speed is refused."""
     with pytest.raises(ValueError, match="velocity must be"):
         evaluate_window(DWA(), (0.0, 0.0, 0.0), velocity, (5.0, 5.0), wall_points(1.0), 0.3)
+
+
+def _numpy_geometry(d, v0, w0):
+    """The numpy formulation of ``dwa._window_geometry`` that the compiled tables replaced (the oracle)."""
+    lim, dt = d.limits, d.dt
+    vs, ws = dwa_mod.window_samples(d, v0, w0)
+    t = np.arange(d.horizon_steps + 1) * dt
+    half = np.multiply.outer(ws, 0.5 * t)
+    k = np.arange(d.brake_steps)
+    w_tail = np.sign(ws)[:, None] * np.maximum(0.0, np.abs(ws)[:, None] - k * lim.alpha_max * dt)
+    dth = w_tail * dt
+    brake_th = np.concatenate([np.zeros((ws.size, 1)), np.cumsum(dth, axis=1)], axis=1)
+    return dict(half=half[:, 1:], t=t[1:], sinc=dwa_mod._sinc(half)[:, 1:], brake_th=brake_th, brake_half=0.5 * dth,
+                brake_dv=k * lim.a_max * dt, brake_sinc=dwa_mod._sinc(0.5 * dth), vf=np.repeat(vs, ws.size),
+                wf=np.tile(ws, vs.size))
+
+
+def test_window_geometry_is_the_numpy_formulation_bit_for_bit():
+    """Yaw rates at, near and across zero (the sign and the sinc's 0/0), at the limits, and other limits."""
+    rng = np.random.default_rng(13)
+    bits = lambda a: np.asarray(a, dtype=float).view(np.int64)
+    dwas = [DWA(), DWA(limits=UnicycleLimits(v_max=1.2, omega_max=2.5, a_max=0.7, alpha_max=4.0), horizon=2.0,
+                   omega_samples=8, margin=0.06)]
+    for case in range(300):
+        d = dwas[case % 2]
+        v0 = float(rng.choice([0.0, d.limits.v_max, rng.uniform(0, d.limits.v_max)]))
+        w0 = float(rng.choice([0.0, -0.0, 1e-300, -d.limits.omega_max, d.limits.omega_max, rng.normal(0, 0.5)]))
+        geo = dwa_mod._window_geometry.__wrapped__(d, v0, w0, math.copysign(1.0, v0), math.copysign(1.0, w0))
+        want = _numpy_geometry(d, v0, w0)
+        for name, expected in want.items():
+            assert np.array_equal(bits(getattr(geo, name)), bits(expected)), (case, name)

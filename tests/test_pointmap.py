@@ -126,9 +126,16 @@ def test_pointmap_distance_refuses_what_it_cannot_answer():
 def test_pointmap_rejects_points_outside_its_bounds():
     pm = PointMap((0, 0, 2, 2), 0.35)
     pm.add([[0.0, 0.0], [2.0, 2.0]])  # on the walls is fine
-    for bad in ([[3.0, 1.0]], [[1.0, -1.0]], [[np.nan, 1.0]]):
+    for bad in ([[3.0, 1.0]], [[1.0, -1.0]], [[np.nan, 1.0]], [[1.0, np.inf]], [[-np.inf, 1.0]],
+                [[1.0, 1.0], [1.0, 1.0], [1.0, 2.5]]):  # the last point of a batch too
         with pytest.raises(ValueError, match="within the map's bounds"):
             pm.add(bad)
+    # Accepted: (p - origin) / cell in [1, n - 1) on both axes, so the stamp stays inside the grid.
+    (x0, y0), (n0, n1), cell = pm.origin, pm.shape, pm.cell
+    for x, y in ((x0 + cell * (1 - 1e-9), 1.0), (1.0, y0 + cell * (n1 - 1)), (x0 + cell * (n0 - 1), 1.0)):
+        with pytest.raises(ValueError, match="within the map's bounds"):
+            pm.add([[x, y]])
+    pm.add([[x0 + cell * 1.001, y0 + cell * (n1 - 1.001)]])  # just inside both ends
 
 
 def test_points_view_is_read_only_and_grows_with_the_storage():
