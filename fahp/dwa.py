@@ -598,31 +598,39 @@ class DWATrace(NavigationResult):
         return self.duration
 
 
-def _executed_arc(pose: np.ndarray, v: float, w: float, dt: float) -> np.ndarray:
-    """The arc of one step, sampled at ``_CHECK_SUBSTEPS`` sub-steps (exact), shape (n + 1, 3).
-
-    :func:`rollout` of ``(v, w)`` held over the n sub-steps, its operations on scalars: the
-    running sums in order, sin and cos by numpy on arrays of the n sub-steps, as there.
-    """
-    n = _CHECK_SUBSTEPS
+@jit
+def _arc(x0, y0, th0, v, w, dt, n, out):
+    """:func:`_executed_arc` into ``out`` (n + 1, 3): rollout's operations on scalars, in its order."""
     h = dt / n
     dth = w * h
     half = 0.5 * dth
-    chord = v * h * _sinc(np.full(n, half))
-    x0, y0, th0 = float(pose[0]), float(pose[1]), float(pose[2])
-    turned = [0.0]
+    chord = v * h * (np.sin(half) / half if half != 0 else 1.0)  # v dt times _sinc(dth / 2)
+    out[0, 0] = x0 + 0.0
+    out[0, 1] = y0 + 0.0
+    out[0, 2] = th0 + 0.0
+    turned = 0.0
+    sx = 0.0
+    sy = 0.0
     for i in range(n):
-        turned.append(dth if i == 0 else turned[-1] + dth)
-    th = [th0 + c for c in turned]
-    mid = np.array(th[:n]) + half
-    out = np.empty((n + 1, 3))
-    out[:, 2] = th
-    for col, start, step in ((0, x0, chord * np.cos(mid)), (1, y0, chord * np.sin(mid))):
-        total = 0.0
-        out[0, col] = start + 0.0
-        for i in range(n):
-            total = step[i] if i == 0 else total + step[i]
-            out[i + 1, col] = start + total
+        mid = (th0 + turned) + half
+        tx = chord * np.cos(mid)
+        ty = chord * np.sin(mid)
+        sx = tx if i == 0 else sx + tx
+        sy = ty if i == 0 else sy + ty
+        turned = dth if i == 0 else turned + dth
+        out[i + 1, 0] = x0 + sx
+        out[i + 1, 1] = y0 + sy
+        out[i + 1, 2] = th0 + turned
+
+
+def _executed_arc(pose: np.ndarray, v: float, w: float, dt: float) -> np.ndarray:
+    """The arc of one step, sampled at ``_CHECK_SUBSTEPS`` sub-steps (exact), shape (n + 1, 3).
+
+    :func:`rollout` of ``(v, w)`` held over the n sub-steps, its operations on scalars in one
+    compiled loop (:func:`_arc`): the running sums in order, numba's sin and cos being numpy's.
+    """
+    out = np.empty((_CHECK_SUBSTEPS + 1, 3))
+    _arc(float(pose[0]), float(pose[1]), float(pose[2]), float(v), float(w), float(dt), _CHECK_SUBSTEPS, out)
     return out
 
 
