@@ -517,10 +517,7 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     # trajectories beyond arc length `reach` cannot change the decision: the
     # dist term saturates at clearance_cap, and admissibility needs
     # dist >= v^2 / (2 a_max) only; those are not asked about.
-    # The angles depend on omega alone: their cos and sin are taken once per omega.
-    ang = pose[2] + geo.half
-    th_b = pose[2] + geo.brake_th
-    mid = th_b[:, :-1] + geo.brake_half
+    # The angles depend on omega alone: window_hits takes their cos and sin once per omega.
 
     required = radius + dwa.margin
     pmap = points if isinstance(points, PointMap) else PointMap.from_points(points)
@@ -537,14 +534,14 @@ def evaluate_window(dwa: DWA, pose, velocity, goal, points, radius: float) -> Wi
     k = vf.size
     first, brake_free = np.empty(k, dtype=np.int64), np.empty(k, dtype=bool)
     x_end, y_end = np.empty(k), np.empty(k)
-    if not window_hits(float(pose[0]), float(pose[1]), vf, dt, geo.t, geo.sinc, np.cos(ang), np.sin(ang), geo.reach,
-                        geo.brake_dv, geo.brake_sinc, np.cos(mid), np.sin(mid), (d0 - required) ** 2, required,
+    if not window_hits(float(pose[0]), float(pose[1]), float(pose[2]), vf, dt, geo.t, geo.sinc, geo.half, geo.reach,
+                        geo.brake_dv, geo.brake_sinc, geo.brake_th, geo.brake_half, (d0 - required) ** 2, required,
                         *pmap.kernel_args(required), first, brake_free, x_end, y_end):
         raise ValueError("the pose must be finite")
     bearing = np.arctan2(goal[1] - y_end, goal[0] - x_end)  # numpy's arctan2; the rest in _score
     dist, heading, clear, vel, g, score = (np.empty(k) for _ in range(6))
     admissible = np.empty(k, dtype=bool)
-    best = _score(vf, nw, dt, geo.t.size, first, brake_free, vs[0], lim.a_max, bearing, th_b[:, -1].copy(),
+    best = _score(vf, nw, dt, geo.t.size, first, brake_free, vs[0], lim.a_max, bearing, pose[2] + geo.brake_th[:, -1],
                   dwa.clearance_cap, lim.v_max, (dwa.heading, dwa.clearance, dwa.velocity), dwa.smoothing, _KERNEL,
                   dist, admissible, heading, clear, vel, g, score)
     if best < 0:

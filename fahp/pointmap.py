@@ -204,16 +204,18 @@ def _stamp(pts, state, x0, y0, cell, inner, outer):
 
 
 @_jit
-def window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_sinc, cos_b, sin_b, free2, required,
+def window_hits(px, py, th, vf, dt, t, sinc, half, reach, brake_dv, brake_sinc, brake_th, brake_half, free2, required,
                  state, answers, gx0, gy0, cell, pts, head, nxt, bx0, by0, size, first, brake_free, x_end, y_end):
     """The DWA window's collision tests (:func:`fahp.dwa.evaluate_window`), sample by sample, with the
     numbers of the numpy expressions they replace.
 
     Trajectory k holds ``(vf[k], ws[j])``, ``j = k % nw``. Its held sample s is at chord
-    ``c = vf[k] t[s] sinc[j, s]``, ``(px + c cos_h[j, s], py + c sin_h[j, s])``
+    ``c = vf[k] t[s] sinc[j, s]`` in the direction ``th + half[j, s]`` from ``(px, py)``
     (``fahp.dwa._held``), asked about only while ``s vf[k] dt <= reach``. Its braking step s has
-    chord ``max(0, vf[k] - brake_dv[s]) dt brake_sinc[j, s]`` along the angles of
-    ``cos_b``, ``sin_b``, summed in ``numpy.cumsum``'s order (:func:`fahp.dwa.rollout`). A sample
+    chord ``max(0, vf[k] - brake_dv[s]) dt brake_sinc[j, s]`` in the direction
+    ``(th + brake_th[j, s]) + brake_half[j, s]``, summed in ``numpy.cumsum``'s order
+    (:func:`fahp.dwa.rollout`). The cos and sin of those angles are taken once per yaw rate
+    (numba's are numpy's: the libm of numpy's float64 loops). A sample
     within ``sqrt(free2)`` of ``(px, py)`` is free; any other is blocked if the grid's
     :func:`verdict` says so, or, where it is undecided, if :func:`closer` does (here, in this
     module: numba's cache notices changes to the compiled function's own file only). Fills ``first[k]`` (index of the first blocked held
@@ -221,8 +223,19 @@ def window_hits(px, py, vf, dt, t, sinc, cos_h, sin_h, reach, brake_dv, brake_si
     ``(x_end[k], y_end[k])``. Returns False at a non-finite sample.
     """
     n_k = vf.shape[0]
-    nw, n = cos_h.shape
+    nw, n = half.shape
     nb = brake_dv.shape[0]
+    cos_h, sin_h = np.empty((nw, n)), np.empty((nw, n))
+    cos_b, sin_b = np.empty((nw, nb)), np.empty((nw, nb))
+    for j in range(nw):
+        for s in range(n):
+            a = th + half[j, s]
+            cos_h[j, s] = np.cos(a)
+            sin_h[j, s] = np.sin(a)
+        for s in range(nb):
+            a = (th + brake_th[j, s]) + brake_half[j, s]
+            cos_b[j, s] = np.cos(a)
+            sin_b[j, s] = np.sin(a)
     # A held sample whose arc length |v| t[s] (no less than its chord |c|: |sinc| <= 1) is below
     # `inside` lies within sqrt(free2) of (px, py) however its coordinates round: free, and not
     # even computed. The slack covers the rounding of sinc, of the chord's product and of the
