@@ -56,6 +56,9 @@ def wrap_angle(a):
     >>> wrap_angle(np.pi)  # +pi maps to -pi
     -3.141592653589793
     """
+    if type(a) is float or type(a) is np.float64:  # one number, as the navigation loops pass it: Python's %
+        out = (a + np.pi) % (2.0 * np.pi) - np.pi  # is numpy's mod (both adjust C's fmod the same way)
+        return float(out - 2.0 * np.pi if out >= np.pi else out)
     arr = np.asarray(a, dtype=float)
     out = np.mod(arr + np.pi, 2.0 * np.pi) - np.pi
     # np.mod can round a tiny negative remainder up to exactly 2*pi, which

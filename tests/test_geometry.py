@@ -193,3 +193,16 @@ def test_segment_distance_matches_dense_sampling(p, q, s, t):
     dist = segment_distance(p, q - p, a, b - a)
     x, y = p + s * (q - p), a + t * (b - a)
     assert dist <= np.hypot(*(x - y)) + 1e-9
+
+
+def test_wrap_angle_of_one_number_is_the_array_path_bit_for_bit():
+    """The scalar shortcut (Python's float %) gives numpy's mod: edges of the interval, huge and tiny angles."""
+    rng = np.random.default_rng(0)
+    xs = np.concatenate([rng.normal(0, 10, 20000), rng.normal(0, 1e6, 5000),
+                         [np.pi, -np.pi, 0.0, -0.0, 3 * np.pi, -3 * np.pi, 2 * np.pi, np.nextafter(np.pi, 0),
+                          np.nextafter(-np.pi, 0), np.nextafter(-np.pi, -4), 1e300, -1e-300]])
+    want = wrap_angle(xs).view(np.int64)
+    for convert in (float, np.float64):
+        got = np.array([wrap_angle(convert(x)) for x in xs])
+        assert all(type(wrap_angle(convert(x))) is float for x in xs[:3])
+        assert np.array_equal(got.view(np.int64), want)
