@@ -260,6 +260,7 @@ class RouteFollower:
         self.planned: set[int] = set()
         self.replans = 0
         self.s = 0.0
+        self._gap_key, self._gap = None, None  # the obstacles last measured by _blocked, and their arrays
         path = plan_route(world, self.known)
         self.route = None if path is None else Route(path)
 
@@ -289,24 +290,34 @@ class RouteFollower:
         piece = self.route.piece(self.s, self.s + r_s)
         P = np.vstack([piece[:-1], pose[:2]])
         Q = np.vstack([piece[1:], carrot])
-        return _clearance([self.world.obstacles[i] for i in obstacles], P, Q) < self.world.robot.radius
+        key = frozenset(obstacles)
+        if self._gap_key != key:  # the same new obstacles cycle after cycle, until the LRF sees another
+            self._gap_key, self._gap = key, _gap_arrays([self.world.obstacles[i] for i in sorted(obstacles)])
+        return _clearance(None, P, Q, self._gap) < self.world.robot.radius
 
 
-def _clearance(obstacles, P: np.ndarray, Q: np.ndarray) -> float:
+def _gap_arrays(obstacles) -> tuple:
+    """What :func:`_clearance` measures against: the rects and polygons, their edges' starts and
+    vectors, and the circles' ``(x, y, r)`` rows."""
+    outlines = [ob for ob in obstacles if not isinstance(ob, Circle)]
+    e = np.concatenate([ob.edges() for ob in outlines]) if outlines else np.empty((0, 2, 2))
+    c = np.array([(ob.x, ob.y, ob.radius) for ob in obstacles if isinstance(ob, Circle)], dtype=float).reshape(-1, 3)
+    return outlines, np.ascontiguousarray(e[:, 0]), e[:, 1] - e[:, 0], c
+
+
+def _clearance(obstacles, P: np.ndarray, Q: np.ndarray, arrays=None) -> float:
     """Least distance between the segments P[i] -> Q[i] and the obstacles (0 if one enters an obstacle) [m].
 
     :func:`fahp.geometry.segment_distance` to every outline edge and
     :func:`fahp.geometry.point_segment_distance` from every circle's centre (less
     r), as one compiled loop (:func:`fahp.geometry.segments_gap`); 0 if a start point lies inside a
-    rect or polygon.
+    rect or polygon. ``arrays``: the obstacles' :func:`_gap_arrays`, if the caller keeps them.
     """
-    outlines = [ob for ob in obstacles if not isinstance(ob, Circle)]
+    outlines, a, e, c = _gap_arrays(obstacles) if arrays is None else arrays
     if any(ob.contains(P).any() for ob in outlines):
         return 0.0
-    e = np.concatenate([ob.edges() for ob in outlines]) if outlines else np.empty((0, 2, 2))
-    c = np.array([(ob.x, ob.y, ob.radius) for ob in obstacles if isinstance(ob, Circle)], dtype=float).reshape(-1, 3)
     P = np.ascontiguousarray(P, dtype=float)
-    return max(segments_gap(P, Q - P, np.ascontiguousarray(e[:, 0]), e[:, 1] - e[:, 0], c), 0.0)
+    return max(segments_gap(P, Q - P, a, e, c), 0.0)
 
 
 def route_planner(method: str, name: str = "") -> Planner:
