@@ -290,8 +290,9 @@ def unicycle_plant(name: str = "unicycle") -> ct.NonlinearIOSystem:
     )
 
 
-def _controller_functions(goal, gains, limits, tau, stop_radius):
-    """Validated update and output functions of :func:`polar_controller` (see there)."""
+def _controller_functions(goal, gains, limits, tau, stop_radius, parts=False):
+    """Validated update and output functions of :func:`polar_controller` (see there); with ``parts``,
+    the reference law and the limits ``(v_max, omega_max, a_max, alpha_max, tau)`` they use instead."""
     goal = validate.pose(goal, "goal", sizes=(2, 3))
     if not isinstance(gains, PolarGains):
         raise TypeError(f"gains must be a PolarGains, got {type(gains).__name__}")
@@ -338,6 +339,8 @@ def _controller_functions(goal, gains, limits, tau, stop_radius):
     def output(t, x, u, params):
         return np.array([min(max(x[0], 0.0), v_max), min(max(x[1], -w_max), w_max)])
 
+    if parts:
+        return reference, (v_max, w_max, a_max, al_max, tau)
     return update, output
 
 
@@ -486,15 +489,20 @@ def _fused_loop(goal, gains, limits, tau, stop_radius) -> ct.NonlinearIOSystem:
     are called directly on the same values. States ``(x, y, theta, v,
     omega)``; the outputs are the states (only the states are used).
     """
-    update, output = _controller_functions(goal, gains, limits, tau, stop_radius)
+    reference, (v_max, w_max, a_max, al_max, tau) = _controller_functions(goal, gains, limits, tau, stop_radius,
+                                                                          parts=True)
 
     def rhs(t, x, u, params):
+        # The interconnection's numbers, on scalars: the controller's output (saturated, plus 0.0 as the
+        # signal copy adds it) drives the plant; the pose (plus 0.0) drives the controller's update.
         x = np.array(x, ndmin=1)
-        vw = output(t, x[3:5], None, params) + 0.0
-        xdot = np.zeros(5)
-        xdot[0:3] = _plant_update(t, x[0:3], vw, params)
-        xdot[3:5] = update(t, x[3:5], x[0:3] + 0.0, params)
-        return xdot
+        theta = x[2]
+        v = min(max(x[3], 0.0), v_max) + 0.0
+        w = min(max(x[4], -w_max), w_max) + 0.0
+        v_ref, w_ref = reference((x[0] + 0.0, x[1] + 0.0, theta + 0.0))
+        return np.array([v * np.cos(theta), v * np.sin(theta), w,
+                         a_max * math.tanh((v_ref - x[3]) / (a_max * tau)),
+                         al_max * math.tanh((w_ref - x[4]) / (al_max * tau))])
 
     return ct.nlsys(rhs, None, inputs=0, states=5, name="unicycle_polar_fused")
 
