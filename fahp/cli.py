@@ -175,7 +175,8 @@ def _cmd_benchmark(args) -> int:
     if args.processes < 1:
         raise CliError(f"--processes must be >= 1, got {args.processes}")
     _check_out(args.out)
-    df = benchmark.run_benchmark(default_worlds(args.worlds, args.base_seed), args.planners, processes=args.processes)
+    worlds = default_worlds(args.worlds, args.base_seed, processes=args.processes)
+    df = benchmark.run_benchmark(worlds, args.planners, processes=args.processes)
     out = args.out or str(paths.RESULTS / f"benchmark-{args.worlds}.csv")
     benchmark.write_csv(df, out)  # the columns and float format of data/results/benchmark.csv
     print(benchmark.summary(df).round(3).to_string())

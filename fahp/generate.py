@@ -404,7 +404,7 @@ def generate_world(seed: int, kind: str | None = None, size=(30, 40)) -> World:
     raise RuntimeError(f"no valid {kind} world for seed {seed} in {_MAX_ATTEMPTS} attempts")
 
 
-def default_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None) -> list[World]:
+def default_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None, processes: int = 1) -> list[World]:
     """The fixed benchmark set: ``generate_world(base_seed + i)`` for ``i < n``, then the dense worlds.
 
     With ``n`` a multiple of 5 the cycled kinds are exactly in the proportions
@@ -414,11 +414,28 @@ def default_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None) -
     (default ``n // 5``, as many as each hard kind): they are added after the
     cycled worlds, so the first ``n`` worlds do not depend on ``dense``. The
     default set is 200 cycled + 40 dense worlds.
+
+    ``processes`` > 1 draws them in worker processes (:func:`fahp.pool.ordered_map`): the same
+    worlds, in the same order, and each one's shortest path, which every draw computes to check
+    it, is remembered here as it is after a serial draw (:func:`fahp.shortest.remember`).
     """
+    from .pool import ordered_map
+    from .shortest import remember
+
     n = validate.integer(n, "n", minimum=0)
     dense = n // 5 if dense is None else validate.integer(dense, "dense", minimum=0)
-    return ([generate_world(base_seed + i) for i in range(n)]
-            + [generate_world(base_seed + n + i, kind="dense") for i in range(dense)])
+    jobs = [(base_seed + i, None) for i in range(n)] + [(base_seed + n + i, "dense") for i in range(dense)]
+    if validate.integer(processes, "processes", minimum=1) == 1:
+        return [generate_world(seed) if kind is None else generate_world(seed, kind=kind) for seed, kind in jobs]
+
+    def draw(job):
+        w = generate_world(job[0]) if job[1] is None else generate_world(job[0], kind=job[1])
+        return w, shortest_path(w)
+
+    made = ordered_map(draw, jobs, processes)
+    for w, sp in made:
+        remember(w, sp)
+    return [w for w, _ in made]
 
 
 def save_worlds(worlds, folder: Union[str, os.PathLike]) -> list[str]:

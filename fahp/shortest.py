@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from collections import OrderedDict
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -28,7 +28,7 @@ from . import validate
 from .geometry import segments_blocked
 from .world import World, obstacle_index, segments_clearance
 
-__all__ = ["ShortestPath", "shortest_path", "ARC_STEP", "ARC_EXCESS"]
+__all__ = ["ShortestPath", "shortest_path", "remember", "ARC_STEP", "ARC_EXCESS"]
 
 #: Largest angle [rad] spanned by one piece of the circumscribed polyline of an arc.
 ARC_STEP = math.radians(5.0)
@@ -336,16 +336,47 @@ def shortest_path(world: World, radius: float | None = None) -> ShortestPath:
     5.0
     """
     r = world.robot.radius if radius is None else validate.positive(radius, "radius")
-    return _remembered(world, r)  # a World is frozen and hashable (its fields are stored as tuples)
-
-
-@lru_cache(maxsize=1024)
-def _remembered(world: World, r: float) -> ShortestPath:
-    """:func:`_shortest_path`, remembered per (world, radius): a world's path is asked for by the
-    world generator, the benchmark and the notebooks' figures (the path is read-only)."""
-    sp = _shortest_path(world, r)
-    sp.path.setflags(write=False)
+    key = (world, r)  # a World is frozen and hashable (its fields are stored as tuples)
+    sp = _MEMO.get(key)
+    if sp is None:
+        sp = _shortest_path(world, r)
+        sp.path.setflags(write=False)
+        _keep(key, sp)
+    else:
+        _MEMO.move_to_end(key)
     return sp
+
+
+#: Paths remembered per (world, radius), the least recently asked dropped beyond :data:`_MEMO_SIZE`: a
+#: world's path is asked for by the world generator, the benchmark and the notebooks' figures.
+_MEMO: OrderedDict = OrderedDict()
+_MEMO_SIZE = 1024
+
+
+def _keep(key, sp: ShortestPath) -> None:
+    _MEMO[key] = sp
+    if len(_MEMO) > _MEMO_SIZE:
+        _MEMO.popitem(last=False)
+
+
+def remember(world: World, sp: ShortestPath, radius: float | None = None) -> None:
+    """Remember ``sp`` as ``shortest_path(world, radius)``: a path computed by that function in
+    another process (:func:`fahp.generate.default_worlds` builds worlds in worker processes).
+
+    Raises
+    ------
+    TypeError
+        If ``sp`` is not a :class:`ShortestPath`.
+    ValueError
+        If its path does not run from the world's start to its goal.
+    """
+    if not isinstance(sp, ShortestPath):
+        raise TypeError(f"sp must be a ShortestPath, got {type(sp).__name__}")
+    r = world.robot.radius if radius is None else validate.positive(radius, "radius")
+    if sp.status == "ok" and not (np.array_equal(sp.path[0], world.start[:2]) and np.array_equal(sp.path[-1], world.goal)):
+        raise ValueError(f"the path of {world.name!r} must run from its start to its goal")
+    sp.path.setflags(write=False)
+    _keep((world, r), sp)
 
 
 def _shortest_path(world: World, r: float) -> ShortestPath:

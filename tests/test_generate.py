@@ -302,3 +302,18 @@ def test_dense_field_has_a_path_for_the_robot_but_not_for_a_wider_one(worlds, pa
         check_path(w, res.path, w.robot.radius)
         pillars = only(w, [ob for ob in w.obstacles if ob.kind == "pillar"])
         assert shortest_path(pillars, radius=1.2 / 2 + 0.01).status == "unreachable"
+
+
+def test_default_worlds_in_worker_processes_are_the_serial_ones_and_their_paths_remembered():
+    from fahp import shortest
+
+    serial = default_worlds(n=6, base_seed=40, dense=2)
+    for w in serial:
+        shortest._MEMO.pop((w, w.robot.radius), None)
+    parallel = default_worlds(n=6, base_seed=40, dense=2, processes=2)
+    assert parallel == serial and [w.name for w in parallel] == [w.name for w in serial]
+    remembered = [shortest._MEMO.get((w, w.robot.radius)) for w in parallel]
+    assert all(sp is not None for sp in remembered)  # no path is computed again in this process
+    assert [shortest.shortest_path(w) for w in parallel] == remembered
+    with pytest.raises(ValueError, match="processes"):
+        default_worlds(n=2, processes=0)

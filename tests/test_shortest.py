@@ -368,3 +368,32 @@ def test_segment_checker_is_the_numpy_formulation():
             got, want = ch.blocked(P, Q), _numpy_blocked(ch, P, Q)
             assert np.array_equal(got, want)
             assert 0.05 < got.mean() < 0.95
+
+
+def test_a_remembered_path_is_returned_and_a_wrong_one_refused():
+    from fahp import shortest
+
+    w = World("primed", (0, 0, 10, 10), (Rect(4, 2, 2, 6),), (1, 5, 0), (9, 5))
+    computed = shortest.ShortestPath(**{k: getattr(shortest_path(w), k) for k in ("length", "path", "status")})
+    shortest._MEMO.pop((w, w.robot.radius))
+    shortest.remember(w, computed)
+    assert shortest_path(w) is computed and not computed.path.flags.writeable
+    with pytest.raises(TypeError, match="must be a ShortestPath"):
+        shortest.remember(w, computed.path)
+    backwards = shortest.ShortestPath(computed.length, computed.path[::-1].copy(), "ok")
+    with pytest.raises(ValueError, match="'primed' must run from its start to its goal"):
+        shortest.remember(w, backwards)
+    with pytest.raises(ValueError, match="radius"):
+        shortest.remember(w, computed, radius=-1.0)
+
+
+def test_the_memo_drops_the_least_recently_asked_path(monkeypatch):
+    from fahp import shortest
+
+    monkeypatch.setattr(shortest, "_MEMO_SIZE", 2)
+    monkeypatch.setattr(shortest, "_MEMO", type(shortest._MEMO)())
+    worlds = [World(f"m{i}", (0, 0, 10, 10), (), (1, 1, 0), (2 + i, 5)) for i in range(3)]
+    a, b = shortest_path(worlds[0]), shortest_path(worlds[1])
+    assert shortest_path(worlds[0]) is a  # asked again: now the most recent
+    shortest_path(worlds[2])  # drops worlds[1]
+    assert shortest_path(worlds[0]) is a and shortest_path(worlds[1]) is not b
