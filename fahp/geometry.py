@@ -6,8 +6,7 @@ crossing test, point-segment and segment-segment distances and proper
 crossings. They broadcast over leading axes and do not validate their
 inputs (the callers do, once); lengths are in metres, angles in radians.
 Compiled loops give the distances of many point-segment and segment pairs in
-these functions' arithmetic: :func:`points_nearest`, :func:`segments_nearest`,
-:func:`segments_gap` and :func:`segments_blocked`.
+these functions' arithmetic: :func:`points_nearest`, :func:`segments_nearest` and :func:`segments_blocked`.
 """
 
 from __future__ import annotations
@@ -30,7 +29,6 @@ __all__ = [
     "segment_distance",
     "points_nearest",
     "segments_nearest",
-    "segments_gap",
     "segments_blocked",
 ]
 
@@ -333,32 +331,6 @@ def segments_nearest(P, D, A, E, C, dist, index):
                 best, arg = d, n_a + k
         dist[i] = best
         index[i] = arg
-
-
-@jit
-def segments_gap(P, D, A, E, C):
-    """The least :func:`segment_distance` of the segments P[i] -> P[i] + D[i] to the segments
-    A[j] -> A[j] + E[j], and of their :func:`point_segment_distance` to the centres C[k, :2] less
-    C[k, 2] (discs); inf if there are neither. Bit for bit the numpy functions' values (a test holds
-    it to them); the segment-segment distance is written out, as numba inlines one level only.
-    """
-    best = math.inf
-    for i in range(P.shape[0]):
-        px, py, dx, dy = P[i, 0], P[i, 1], D[i, 0], D[i, 1]
-        for j in range(A.shape[0]):
-            ax, ay, ex, ey = A[j, 0], A[j, 1], E[j, 0], E[j, 1]
-            d = min(min(min(_point_segment(px, py, ax, ay, ex, ey), _point_segment(px + dx, py + dy, ax, ay, ex, ey)),
-                        _point_segment(ax, ay, px, py, dx, dy)), _point_segment(ax + ex, ay + ey, px, py, dx, dy))
-            o1 = ex * (py - ay) - ey * (px - ax)  # proper_crossings' four cross products
-            o2 = ex * (py + dy - ay) - ey * (px + dx - ax)
-            o3 = dx * (ay - py) - dy * (ax - px)
-            o4 = dx * (ay + ey - py) - dy * (ax + ex - px)
-            if o1 * o2 < 0 and o3 * o4 < 0:
-                d = 0.0
-            best = min(best, d)
-        for k in range(C.shape[0]):
-            best = min(best, _point_segment(C[k, 0], C[k, 1], px, py, dx, dy) - C[k, 2])
-    return best
 
 
 @jit

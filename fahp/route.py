@@ -28,7 +28,7 @@ import numpy as np
 from . import validate
 from .compiled import jit
 from .dwa import DWA, simulate_dwa
-from .geometry import point_segment_distance, segments_gap, wrap_angle
+from .geometry import point_segment_distance, segments_nearest, wrap_angle
 from .lrf import LRF, scan
 from .planner import Planner, make_planner, navigate
 from .result import NavigationResult
@@ -310,14 +310,16 @@ def _clearance(obstacles, P: np.ndarray, Q: np.ndarray, arrays=None) -> float:
 
     :func:`fahp.geometry.segment_distance` to every outline edge and
     :func:`fahp.geometry.point_segment_distance` from every circle's centre (less
-    r), as one compiled loop (:func:`fahp.geometry.segments_gap`); 0 if a start point lies inside a
+    r, at least 0), as one compiled loop (:func:`fahp.geometry.segments_nearest`); 0 if a start point lies inside a
     rect or polygon. ``arrays``: the obstacles' :func:`_gap_arrays`, if the caller keeps them.
     """
     outlines, a, e, c = _gap_arrays(obstacles) if arrays is None else arrays
     if any(ob.contains(P).any() for ob in outlines):
         return 0.0
     P = np.ascontiguousarray(P, dtype=float)
-    return max(segments_gap(P, Q - P, a, e, c), 0.0)
+    dist, nearest = np.empty(len(P)), np.empty(len(P), dtype=np.int64)
+    segments_nearest(P, Q - P, a, e, c, dist, nearest)
+    return float(dist.min()) if len(dist) else math.inf
 
 
 def route_planner(method: str, name: str = "") -> Planner:
