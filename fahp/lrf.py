@@ -68,13 +68,14 @@ class LRF:
         By the angle-sum identities, so a decision cycle needs no trigonometry
         over the 501 beams.
         """
-        ux, uy = self._unit
+        ux, uy = self.unit
         c, s = np.cos(heading), np.sin(heading)
         return c * ux - s * uy, s * ux + c * uy
 
     @cached_property
-    def _unit(self) -> tuple[np.ndarray, np.ndarray]:
-        """Beam unit vectors in the robot frame; scans rotate the world instead of the 501 beams."""
+    def unit(self) -> tuple[np.ndarray, np.ndarray]:
+        """Beam unit vectors ``(cos, sin)`` of :attr:`relative_angles`, in the robot frame (read-only); scans
+        rotate the world instead of the 501 beams."""
         ux, uy = np.cos(self.relative_angles), np.sin(self.relative_angles)
         ux.setflags(write=False)
         uy.setflags(write=False)
@@ -359,7 +360,7 @@ def scan(world: World, pose, lrf: LRF = LRF(), sensor_range: float | None = None
     x, y, theta = (float(v) for v in validate.pose(pose, "pose"))
     rs = world.robot.sensor_range if sensor_range is None else validate.positive(sensor_range, "sensor_range")
     _check_pose_free(world, x, y)
-    ux, uy = lrf._unit
+    ux, uy = lrf.unit
     t = _cast(world, x, y, theta, ux, uy, rs, -np.inf)
     # A robot standing on a surface gets t = 0 from every outline through its
     # position, e.g. both edges at a corner, though only beams that actually

@@ -203,11 +203,33 @@ def _surface_distance(ob, pts: np.ndarray) -> np.ndarray:
 
 
 def hit_points(world: World, pose, ranges, lrf: LRF) -> np.ndarray:
-    """The world-frame ends (M, 2) [m] of the beams shorter than the sensing range."""
-    r_s = world.robot.sensor_range
-    hit = ranges < r_s * (1.0 - 1e-12)
-    c, s = lrf.directions(pose[2])
-    return np.column_stack((pose[0] + ranges[hit] * c[hit], pose[1] + ranges[hit] * s[hit]))
+    """The world-frame ends (M, 2) [m] of the beams shorter than the sensing range.
+
+    Beam b points along :meth:`fahp.lrf.LRF.directions`' ``(c ux - s uy, s ux + c uy)``, ``c, s``
+    the heading's cos and sin; its end is ``pose + ranges[b]`` times that (:func:`_beam_ends`).
+    """
+    ranges = np.ascontiguousarray(ranges, dtype=float)
+    ux, uy = lrf.unit
+    heading = pose[2]
+    out = np.empty((ranges.size, 2))
+    n = _beam_ends(float(pose[0]), float(pose[1]), float(np.cos(heading)), float(np.sin(heading)), ux, uy, ranges,
+                   world.robot.sensor_range * (1.0 - 1e-12), out)
+    return out[:n]
+
+
+@jit
+def _beam_ends(x, y, c, s, ux, uy, ranges, limit, out):
+    """:func:`hit_points`' ends into ``out``, in beam order; returns their number. numpy's
+    operations one by one: the rotation as :meth:`fahp.lrf.LRF.directions` does it, then
+    ``x + r * direction``."""
+    n = 0
+    for b in range(ranges.shape[0]):
+        r = ranges[b]
+        if r < limit:
+            out[n, 0] = x + r * (c * ux[b] - s * uy[b])
+            out[n, 1] = y + r * (s * ux[b] + c * uy[b])
+            n += 1
+    return n
 
 
 def seen_obstacles(world: World, pose, ranges, lrf: LRF, candidates, points=None) -> set[int]:

@@ -428,7 +428,7 @@ def test_compiled_ray_casting_is_the_numpy_formulation_bit_for_bit(seed):
     import fahp.lrf as L
 
     rng = np.random.default_rng(seed)
-    ux, uy = LRF()._unit
+    ux, uy = LRF().unit
     k = 40
     a = rng.uniform(-2.5, 2.5, (k, 2)) * rng.choice([1.0, 0.0], (k, 1), p=[0.9, 0.1])  # some edges through the robot
     e = rng.uniform(-2, 2, (k, 2))

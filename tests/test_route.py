@@ -301,3 +301,22 @@ def test_route_clearance_is_the_numpy_formulation_bit_for_bit():
             P[:] = P[0]  # a fan from one point
         got, want = _clearance(obs, P, Q), _numpy_clearance(obs, P, Q)
         assert got == want, (case, got, want)
+
+
+def test_hit_points_are_the_numpy_formulation_bit_for_bit():
+    """The beams' ends, compiled, against the numpy expression they replaced (the oracle)."""
+    from fahp.route import hit_points
+
+    rng = np.random.default_rng(21)
+    w = World("hits", (0, 0, 100, 100), (), (50, 50, 0), (60, 60))
+    lrf = LRF()
+    for _ in range(200):
+        pose = np.array([rng.uniform(0, 100), rng.uniform(0, 100), rng.uniform(-np.pi, np.pi)])
+        ranges = np.where(rng.uniform(size=lrf.beams) < 0.5, rng.uniform(0, 2.0, lrf.beams), 2.0)
+        ranges[:3] = [0.0, 2.0 * (1 - 1e-12), np.nextafter(2.0 * (1 - 1e-12), 0)]  # at the range's edge
+        r_s = w.robot.sensor_range
+        hit = ranges < r_s * (1.0 - 1e-12)
+        c, s = lrf.directions(pose[2])
+        want = np.column_stack((pose[0] + ranges[hit] * c[hit], pose[1] + ranges[hit] * s[hit]))
+        got = hit_points(w, pose, ranges, lrf)
+        assert got.shape == want.shape and np.array_equal(got.view(np.int64), want.view(np.int64))
