@@ -358,7 +358,9 @@ def scan(world: World, pose, lrf: LRF = LRF(), sensor_range: float | None = None
         the pose is inside an obstacle or outside the bounds.
     """
     x, y, theta = (float(v) for v in validate.pose(pose, "pose"))
-    rs = world.robot.sensor_range if sensor_range is None else validate.positive(sensor_range, "sensor_range")
+    rs = world.robot.sensor_range
+    if sensor_range is not None and not (type(sensor_range) is float and sensor_range == rs):
+        rs = validate.positive(sensor_range, "sensor_range")  # (the planners pass the robot's own range)
     _check_pose_free(world, x, y)
     ux, uy = lrf.unit
     t = _cast(world, x, y, theta, ux, uy, rs, -np.inf)
@@ -367,8 +369,8 @@ def scan(world: World, pose, lrf: LRF = LRF(), sensor_range: float | None = None
     # enter an obstacle should read 0. Probe a point just along each such
     # beam; where it is free, cast again ignoring the contact. This only runs
     # when the robot touches a surface.
-    touch = np.flatnonzero(t <= _TOUCH_TOL)
-    if touch.size:
+    touch = np.flatnonzero(t <= _TOUCH_TOL) if t.min() <= _TOUCH_TOL else ()
+    if len(touch):
         ang = theta + lrf.relative_angles[touch]
         probe = np.column_stack([x + _PROBE * np.cos(ang), y + _PROBE * np.sin(ang)])
         leaves = touch[clearance(world, probe) > 0]
