@@ -193,11 +193,15 @@ def _notebooks(selected=None):
     return nbs
 
 
-def _execute(path, timeout: int) -> None:
-    """Run one notebook top to bottom in a fresh kernel and save it with its outputs."""
+def _execute(path, timeout: int, clients: list | None = None) -> None:
+    """Run one notebook top to bottom in a fresh kernel and save it with its outputs.
+
+    ``clients``: a list the notebook's client is appended to, so that the caller can stop its kernel.
+    A failing cell, a cell timeout and a dead kernel raise a one-line :class:`CliError`.
+    """
     import nbformat
     from nbclient import NotebookClient
-    from nbclient.exceptions import CellExecutionError
+    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
 
     nb = nbformat.read(path, as_version=4)
     client = NotebookClient(
@@ -209,8 +213,13 @@ def _execute(path, timeout: int) -> None:
         extra_arguments=["--IPKernelApp.log_level=ERROR"],
         resources={"metadata": {"path": str(path.parent)}},
     )
+    if clients is not None:
+        clients.append(client)
     try:
         client.execute()
+    except (CellTimeoutError, DeadKernelError) as e:
+        first = str(e).strip().splitlines()[0] if str(e).strip() else ""
+        raise CliError(f"{path.name}: {type(e).__name__}: {first}") from None
     except CellExecutionError as e:
         cell = next(
             (i for i, c in enumerate(nb.cells)
@@ -307,10 +316,21 @@ def _usable_cpus() -> int:
         return os.cpu_count() or 1
 
 
-def _timed_execute(nb, timeout: int) -> float:
+def _timed_execute(nb, timeout: int, clients: list | None = None) -> float:
     t0 = time.perf_counter()
-    _execute(nb, timeout)
+    _execute(nb, timeout, clients)
     return time.perf_counter() - t0
+
+
+def _kill_kernels(clients) -> None:
+    """Kill the kernels of running notebook clients (their threads then end with a dead kernel, unsaved)."""
+    for client in clients:
+        process = getattr(getattr(getattr(client, "km", None), "provisioner", None), "process", None)
+        if process is not None:
+            try:
+                process.kill()
+            except OSError:
+                pass
 
 
 def _run_notebooks(nbs, jobs: int, timeout: int) -> None:
@@ -318,7 +338,7 @@ def _run_notebooks(nbs, jobs: int, timeout: int) -> None:
 
     With ``jobs`` > 1 a line is printed as a notebook finishes, its time the wall time it took
     beside the others. On a failure no further notebook is started; the running ones finish, then
-    the first failure is raised.
+    the first failure is raised. On Ctrl-C the running kernels are killed and nothing is saved.
     """
     from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
@@ -334,37 +354,43 @@ def _run_notebooks(nbs, jobs: int, timeout: int) -> None:
             print(f"ok ({seconds:.1f} s)", flush=True)
         return
     print(f"running {n} notebooks, {jobs} at a time", flush=True)
-    failure, done = None, 0
+    failure, done, clients = None, 0, []
     queue = list(_longest_first(nbs))
     with ThreadPoolExecutor(jobs) as pool:
         running = {}
-        while queue or running:
-            while queue and len(running) < jobs and failure is None:
-                nb = queue.pop(0)
-                running[pool.submit(_timed_execute, nb, timeout)] = nb
-            if not running:
-                break
-            finished, _ = wait(running, return_when=FIRST_COMPLETED)
-            for fut in finished:
-                nb = running.pop(fut)
-                done += 1
-                try:
-                    print(f"[{done}/{n}] {nb.name} ok ({fut.result():.1f} s)", flush=True)
-                except CliError as e:
-                    print(f"[{done}/{n}] {nb.name} FAILED", flush=True)
-                    failure = failure or e
+        try:
+            while queue or running:
+                while queue and len(running) < jobs and failure is None:
+                    nb = queue.pop(0)
+                    running[pool.submit(_timed_execute, nb, timeout, clients)] = nb
+                if not running:
+                    break
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    nb = running.pop(fut)
+                    done += 1
+                    try:
+                        print(f"[{done}/{n}] {nb.name} ok ({fut.result():.1f} s)", flush=True)
+                    except Exception as e:  # a CliError names the cell; anything else is shown as it is
+                        print(f"[{done}/{n}] {nb.name} FAILED", flush=True)
+                        failure = failure or (e if isinstance(e, CliError) else CliError(f"{nb.name}: {e!r}"))
+        except BaseException:  # Ctrl-C: the kernels are in sessions of their own and would run on
+            queue.clear()
+            _kill_kernels(clients)
+            raise
     if failure is not None:
         raise failure
 
 
 def _cmd_reproduce(args) -> int:
     nbs = _notebooks(args.only)
-    jobs = min(len(nbs), _usable_cpus()) if args.jobs is None else args.jobs
-    if jobs < 1:
+    if args.jobs is not None and args.jobs < 1:
         raise CliError(f"--jobs must be >= 1, got {args.jobs}")
+    jobs = max(1, min(len(nbs), _usable_cpus() if args.jobs is None else args.jobs))
     paths.RESULTS.mkdir(parents=True, exist_ok=True)
     paths.FIGURES.mkdir(parents=True, exist_ok=True)
-    _run_notebooks(nbs, min(jobs, len(nbs)), args.timeout)
+    if nbs:
+        _run_notebooks(nbs, jobs, args.timeout)
     print("Paper vs reproduced:")
     for line in _summary():
         print("  " + line)
@@ -439,3 +465,6 @@ def main(argv=None) -> int:
     except (CliError, ValueError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130

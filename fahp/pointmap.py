@@ -179,9 +179,10 @@ def _fresh(table, keys, fresh, sentinel_seen):
 def _stamp(pts, state, x0, y0, cell, inner, outer):
     """Raise the grid states round each point of ``pts`` (K, 2): 2 (blocked) on the cells whose centre
     ``(x0 + (i + 1/2) cell, y0 + (j + 1/2) cell)`` is closer than ``inner`` to it, 1 (undecided) on the
-    others closer than ``outer``."""
+    others closer than ``outer``; none blocked where ``inner <= 0`` (a cell wider than the clearance)."""
     n0, n1 = state.shape
-    inner2, outer2 = inner * inner, outer * outer
+    inner2 = inner * inner if inner > 0.0 else -1.0
+    outer2 = outer * outer
     for k in range(pts.shape[0]):
         px, py = pts[k, 0], pts[k, 1]
         # every cell whose centre is within `outer` of the point, and a row more on each side

@@ -210,6 +210,8 @@ def hit_points(world: World, pose, ranges, lrf: LRF) -> np.ndarray:
     """
     ranges = np.ascontiguousarray(ranges, dtype=float)
     ux, uy = lrf.unit
+    if ranges.shape != ux.shape:
+        raise ValueError(f"ranges must hold one reading per beam, shape {ux.shape}, got {ranges.shape}")
     heading = pose[2]
     out = np.empty((ranges.size, 2))
     n = _beam_ends(float(pose[0]), float(pose[1]), float(np.cos(heading)), float(np.sin(heading)), ux, uy, ranges,

@@ -17,8 +17,9 @@ bound: ``docs/shortest.md``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import threading
 from collections import OrderedDict
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -26,7 +27,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from . import validate
 from .geometry import segments_blocked
-from .world import World, obstacle_index, segments_clearance
+from .world import World, check_path, obstacle_index, segments_clearance
 
 __all__ = ["ShortestPath", "shortest_path", "remember", "ARC_STEP", "ARC_EXCESS"]
 
@@ -337,46 +338,68 @@ def shortest_path(world: World, radius: float | None = None) -> ShortestPath:
     """
     r = world.robot.radius if radius is None else validate.positive(radius, "radius")
     key = (world, r)  # a World is frozen and hashable (its fields are stored as tuples)
-    sp = _MEMO.get(key)
-    if sp is None:
-        sp = _shortest_path(world, r)
-        sp.path.setflags(write=False)
-        _keep(key, sp)
-    else:
-        _MEMO.move_to_end(key)
-    return sp
+    with _MEMO_LOCK:
+        sp = _MEMO.get(key)
+        if sp is not None:
+            _MEMO.move_to_end(key)
+            return sp
+    sp = _shortest_path(world, r)
+    sp.path.setflags(write=False)
+    return _keep(key, sp)
 
 
 #: Paths remembered per (world, radius), the least recently asked dropped beyond :data:`_MEMO_SIZE`: a
 #: world's path is asked for by the world generator, the benchmark and the notebooks' figures.
 _MEMO: OrderedDict = OrderedDict()
 _MEMO_SIZE = 1024
+_MEMO_LOCK = threading.Lock()
 
 
-def _keep(key, sp: ShortestPath) -> None:
-    _MEMO[key] = sp
-    if len(_MEMO) > _MEMO_SIZE:
-        _MEMO.popitem(last=False)
+def _keep(key, sp: ShortestPath) -> ShortestPath:
+    """Remember ``sp`` under ``key`` unless a path is remembered there already; return the one remembered."""
+    with _MEMO_LOCK:
+        if key in _MEMO:
+            _MEMO.move_to_end(key)
+            return _MEMO[key]
+        _MEMO[key] = sp
+        if len(_MEMO) > _MEMO_SIZE:
+            _MEMO.popitem(last=False)
+        return sp
 
 
-def remember(world: World, sp: ShortestPath, radius: float | None = None) -> None:
-    """Remember ``sp`` as ``shortest_path(world, radius)``: a path computed by that function in
-    another process (:func:`fahp.generate.default_worlds` builds worlds in worker processes).
+def remember(world: World, sp: ShortestPath, radius: float | None = None) -> ShortestPath:
+    """Remember ``sp`` as ``shortest_path(world, radius)``: a path found by that function in another
+    process (:func:`fahp.generate.default_worlds` draws worlds in worker processes).
+
+    Only a found path is taken, and only after the checks a found path passes: from the world's
+    start to its goal, ``length`` its polyline's length, clear by ``radius``
+    (:func:`fahp.world.check_path`). A path remembered already is kept. Returns the one remembered.
 
     Raises
     ------
     TypeError
         If ``sp`` is not a :class:`ShortestPath`.
     ValueError
-        If its path does not run from the world's start to its goal.
+        If its status is not ``"ok"`` or its path fails a check (naming the world).
+    fahp.world.CollisionError
+        If its path comes closer than ``radius`` to an obstacle.
     """
     if not isinstance(sp, ShortestPath):
         raise TypeError(f"sp must be a ShortestPath, got {type(sp).__name__}")
     r = world.robot.radius if radius is None else validate.positive(radius, "radius")
-    if sp.status == "ok" and not (np.array_equal(sp.path[0], world.start[:2]) and np.array_equal(sp.path[-1], world.goal)):
+    if sp.status != "ok":
+        raise ValueError(f"only a found path (status 'ok') can be remembered for {world.name!r}, got {sp.status!r}")
+    path = np.array(sp.path, dtype=float)  # a copy: the caller's array cannot change the memo
+    if path.ndim != 2 or path.shape[0] < 2 or path.shape[1] != 2:
+        raise ValueError(f"the path of {world.name!r} must be (N >= 2, 2), got shape {path.shape}")
+    if not (np.array_equal(path[0], world.start[:2]) and np.array_equal(path[-1], world.goal)):
         raise ValueError(f"the path of {world.name!r} must run from its start to its goal")
-    sp.path.setflags(write=False)
-    _keep((world, r), sp)
+    length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+    if not math.isclose(sp.length, length, rel_tol=1e-9, abs_tol=1e-12):
+        raise ValueError(f"the path of {world.name!r} is {length!r} m long, not its length {sp.length!r}")
+    check_path(world, path, r)  # what shortest_path's own paths pass
+    path.setflags(write=False)
+    return _keep((world, r), ShortestPath(sp.length, path, "ok"))
 
 
 def _shortest_path(world: World, r: float) -> ShortestPath:

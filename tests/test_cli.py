@@ -155,7 +155,7 @@ def _fake_notebooks(tmp_path, monkeypatch, fail=()):
         (tmp_path / f"{n}.ipynb").write_text("{}")
     started, lock = [], threading.Lock()
 
-    def fake(path, timeout):
+    def fake(path, timeout, clients=None):
         with lock:
             started.append(path.name[:2])
         if path.name[:2] in fail:  # at once, while the others are still running
@@ -217,3 +217,65 @@ def test_longest_first_moves_only_the_long_notebooks():
     nbs = [Path(f"{n}.ipynb") for n in ("01-a", "02-b", "07-c", "08-d", "09-e")]
     assert [p.name[:2] for p in cli._longest_first(nbs)] == ["08", "07", "01", "02", "09"]
     assert [p.name[:2] for p in cli._longest_first(nbs[:2])] == ["01", "02"]
+
+
+def test_reproduce_interrupted_kills_the_running_kernels_and_starts_nothing(tmp_path, monkeypatch, capsys):
+    import concurrent.futures
+    import threading
+    import time
+    from types import SimpleNamespace
+
+    cli, started = _fake_notebooks(tmp_path, monkeypatch)
+    killed, registered, released = [], [], threading.Event()
+
+    class Kernel:  # what _kill_kernels reaches: client.km.provisioner.process.kill()
+        def __init__(self, name):
+            self.name = name
+
+        def kill(self):
+            killed.append(self.name)
+            released.set()
+
+    def fake(path, timeout, clients=None):
+        started.append(path.name[:2])
+        clients.append(SimpleNamespace(km=SimpleNamespace(provisioner=SimpleNamespace(process=Kernel(path.name[:2])))))
+        registered.append(path.name[:2])
+        released.wait(10)  # a kernel running until it is killed
+        raise cli.CliError(f"{path.name}: DeadKernelError: Kernel died")
+
+    def ctrl_c(*args, **kwargs):  # the user presses Ctrl-C while the main thread waits
+        while len(registered) < 2:
+            time.sleep(0.01)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_execute", fake)
+    monkeypatch.setattr(concurrent.futures, "wait", ctrl_c)
+    assert cli.main(["reproduce", "--jobs", "2"]) == 130
+    assert sorted(killed) == ["07", "08"] and sorted(started) == ["07", "08"]
+    assert capsys.readouterr().err.strip() == "interrupted"
+
+
+def test_reproduce_reports_any_notebook_error_as_one_line(tmp_path, monkeypatch, capsys):
+    cli, started = _fake_notebooks(tmp_path, monkeypatch)
+
+    def fake(path, timeout, clients=None):
+        started.append(path.name[:2])
+        if path.name.startswith("08"):
+            raise RuntimeError("boom")
+
+    monkeypatch.setattr(cli, "_execute", fake)
+    assert cli.main(["reproduce", "--jobs", "2"]) == 2
+    captured = capsys.readouterr()
+    assert captured.err.strip().splitlines() == ["error: 08-benchmark.ipynb: RuntimeError('boom')"]
+    assert "08-benchmark.ipynb FAILED" in captured.out
+
+
+def test_reproduce_without_notebooks_runs_nothing(tmp_path, monkeypatch, capsys):
+    from fahp import cli
+
+    monkeypatch.setattr(cli.paths, "NOTEBOOKS", tmp_path)
+    monkeypatch.setattr(cli.paths, "RESULTS", tmp_path / "results")
+    monkeypatch.setattr(cli.paths, "FIGURES", tmp_path / "figures")
+    for jobs in ([], ["--jobs", "4"]):
+        assert cli.main(["reproduce", *jobs]) == 0
+        assert "Paper vs reproduced:" in capsys.readouterr().out

@@ -314,6 +314,10 @@ def test_default_worlds_in_worker_processes_are_the_serial_ones_and_their_paths_
     assert parallel == serial and [w.name for w in parallel] == [w.name for w in serial]
     remembered = [shortest._MEMO.get((w, w.robot.radius)) for w in parallel]
     assert all(sp is not None for sp in remembered)  # no path is computed again in this process
-    assert [shortest.shortest_path(w) for w in parallel] == remembered
+    assert all(shortest.shortest_path(w) is sp for w, sp in zip(parallel, remembered))
+    for w, sp in zip(parallel, remembered):  # the workers' paths are this process's, bit for bit
+        shortest._MEMO.pop((w, w.robot.radius))
+        here = shortest.shortest_path(w)
+        assert here.length == sp.length and np.array_equal(here.path, sp.path) and here.status == sp.status
     with pytest.raises(ValueError, match="processes"):
         default_worlds(n=2, processes=0)

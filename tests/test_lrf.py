@@ -447,3 +447,16 @@ def test_compiled_ray_casting_is_the_numpy_formulation_bit_for_bit(seed):
         L._circle_hits(ux, uy, f[:, 0].copy(), f[:, 1].copy(), r, dist_c, t_floor, out)
         want = _numpy_circle_hits(ux, uy, f[:, 0], f[:, 1], r, dist_c, t_floor)
         assert np.array_equal(out.view(np.int64), want.view(np.int64))
+
+
+def test_scan_checks_any_range_but_the_robots_own_float():
+    """The planners pass the robot's own range (a float): that is not checked again; anything else is."""
+    w = World("range", (0, 0, 10, 10), (Rect(4, 4, 1, 1),), (2, 2, 0.3), (8, 8))
+    p = np.array([2.0, 2.0, 0.7])
+    base = scan(w, p, LRF())
+    for same in (w.robot.sensor_range, np.float64(w.robot.sensor_range), int(w.robot.sensor_range)):
+        assert np.array_equal(scan(w, p, LRF(), same), base)
+    assert np.array_equal(scan(w, p, LRF(), 1.5), np.minimum(base, 1.5))
+    for bad in (np.array([w.robot.sensor_range]), float("nan"), -1.0, 0.0, "2", True):
+        with pytest.raises((ValueError, TypeError), match="sensor_range"):
+            scan(w, p, LRF(), bad)

@@ -219,3 +219,18 @@ def test_grid_verdicts_hold_to_the_cell_corners_and_leave_a_3cm_ring():
                 assert (v != 0 or d >= 0.35) and (v != 2 or d < 0.35), (x, y, v, d)
                 undecided += (fx, fy) == (0.5, 0.5) and v == 1
     assert 140 <= undecided <= 170
+
+
+@pytest.mark.parametrize("bounds, clearance", [((0, 0, 3000, 3000), 0.35), ((0, 0, 2, 2), 0.005), ((0, 0, 2, 2), 0.0141)])
+def test_a_cell_wider_than_the_clearance_blocks_nothing_by_itself(bounds, clearance):
+    # A big world coarsens the grid (MAX_CELLS); with half a cell diagonal above the clearance no cell
+    # is wholly inside it, so the grid must mark none blocked: the exact test decides (review find).
+    rng = np.random.default_rng(3)
+    pm = PointMap(bounds, clearance)
+    centre = np.array([(bounds[0] + bounds[2]) / 2, (bounds[1] + bounds[3]) / 2])
+    pts = centre + rng.uniform(-0.3, 0.3, (40, 2))
+    pm.add(pts)
+    q = pm.points[rng.integers(0, len(pm.points), 4000)] + rng.uniform(-2 * pm.cell, 2 * pm.cell, (4000, 2))
+    want = tree_blocked(pm.points, q, clearance)
+    assert np.array_equal(pm.blocked(q, clearance), want)
+    assert 0 < want.sum() < len(q)

@@ -320,3 +320,6 @@ def test_hit_points_are_the_numpy_formulation_bit_for_bit():
         want = np.column_stack((pose[0] + ranges[hit] * c[hit], pose[1] + ranges[hit] * s[hit]))
         got = hit_points(w, pose, ranges, lrf)
         assert got.shape == want.shape and np.array_equal(got.view(np.int64), want.view(np.int64))
+    for wrong in (np.full(lrf.beams + 1, 1.0), np.full(lrf.beams - 1, 1.0), np.ones((lrf.beams, 1))):
+        with pytest.raises(ValueError, match="one reading per beam"):
+            hit_points(w, pose, wrong, lrf)

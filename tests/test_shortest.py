@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
 
 from fahp.shortest import ARC_EXCESS, ARC_STEP, ShortestPath, shortest_path
-from fahp.world import Circle, Polygon, Rect, Robot, World, check_path, clearance, segments_clearance
+from fahp.world import Circle, CollisionError, Polygon, Rect, Robot, World, check_path, clearance, segments_clearance
 
 R = 0.3
 
@@ -374,10 +374,13 @@ def test_a_remembered_path_is_returned_and_a_wrong_one_refused():
     from fahp import shortest
 
     w = World("primed", (0, 0, 10, 10), (Rect(4, 2, 2, 6),), (1, 5, 0), (9, 5))
-    computed = shortest.ShortestPath(**{k: getattr(shortest_path(w), k) for k in ("length", "path", "status")})
+    found = shortest_path(w)
     shortest._MEMO.pop((w, w.robot.radius))
-    shortest.remember(w, computed)
+    mine = np.array(found.path)  # writable: the memo must not share it
+    computed = shortest.remember(w, shortest.ShortestPath(found.length, mine, "ok"))
     assert shortest_path(w) is computed and not computed.path.flags.writeable
+    mine[0, 0] = 99.0
+    assert np.array_equal(computed.path, found.path)
     with pytest.raises(TypeError, match="must be a ShortestPath"):
         shortest.remember(w, computed.path)
     backwards = shortest.ShortestPath(computed.length, computed.path[::-1].copy(), "ok")
@@ -385,6 +388,20 @@ def test_a_remembered_path_is_returned_and_a_wrong_one_refused():
         shortest.remember(w, backwards)
     with pytest.raises(ValueError, match="radius"):
         shortest.remember(w, computed, radius=-1.0)
+    # Only what shortest_path itself could have found (review finds): no other status, a length
+    # that is the polyline's, a path clear of the obstacles, a path of two points at least.
+    straight = np.array([w.start[:2], w.goal])
+    for bad, error, match in (
+            (shortest.ShortestPath(math.inf, np.empty((0, 2)), "unreachable"), ValueError, "status 'ok'"),
+            (shortest.ShortestPath(1.0, computed.path.copy(), "banana"), ValueError, "status 'ok'"),
+            (shortest.ShortestPath(1.0, computed.path.copy(), "ok"), ValueError, "long, not its length"),
+            (shortest.ShortestPath(8.0, straight, "ok"), CollisionError, "segment 0"),
+            (shortest.ShortestPath(0.0, np.empty((0, 2)), "ok"), ValueError, r"\(N >= 2, 2\)")):
+        with pytest.raises(error, match=match):
+            shortest.remember(w, bad)
+    # A path remembered already stays the one handed out; the memo keeps its own copy.
+    again = shortest.ShortestPath(computed.length, np.array(computed.path), "ok")
+    assert shortest.remember(w, again) is computed and shortest_path(w) is computed
 
 
 def test_the_memo_drops_the_least_recently_asked_path(monkeypatch):
