@@ -317,7 +317,7 @@ class RouteFollower:
         key = frozenset(obstacles)
         if self._gap_key != key:  # the same new obstacles cycle after cycle, until the LRF sees another
             self._gap_key, self._gap = key, _gap_arrays([self.world.obstacles[i] for i in sorted(obstacles)])
-        return _clearance(None, P, Q, self._gap) < self.world.robot.radius
+        return _clearance(self._gap, P, Q) < self.world.robot.radius
 
 
 def _gap_arrays(obstacles) -> tuple:
@@ -329,15 +329,15 @@ def _gap_arrays(obstacles) -> tuple:
     return outlines, np.ascontiguousarray(e[:, 0]), e[:, 1] - e[:, 0], c
 
 
-def _clearance(obstacles, P: np.ndarray, Q: np.ndarray, arrays=None) -> float:
+def _clearance(arrays, P: np.ndarray, Q: np.ndarray) -> float:
     """Least distance between the segments P[i] -> Q[i] and the obstacles (0 if one enters an obstacle) [m].
 
     :func:`fahp.geometry.segment_distance` to every outline edge and
     :func:`fahp.geometry.point_segment_distance` from every circle's centre (less
     r, at least 0), as one compiled loop (:func:`fahp.geometry.segments_nearest`); 0 if a start point lies inside a
-    rect or polygon. ``arrays``: the obstacles' :func:`_gap_arrays`, if the caller keeps them.
+    rect or polygon. ``arrays``: the obstacles' :func:`_gap_arrays`.
     """
-    outlines, a, e, c = _gap_arrays(obstacles) if arrays is None else arrays
+    outlines, a, e, c = arrays
     if any(ob.contains(P).any() for ob in outlines):
         return 0.0
     P = np.ascontiguousarray(P, dtype=float)

@@ -182,14 +182,14 @@ def test_bad_arguments():
 
 def test_route_clearance_agrees_with_the_world_geometry():
     """The re-plan test's obstacle clearance equals fahp.world's (walls far away), rects and circles."""
-    from fahp.route import _clearance
+    from fahp.route import _clearance, _gap_arrays
 
     obs = (Rect(2.0, 2.0, 1.0, 0.5, kind="box"), Circle(6.0, 5.0, 0.4, kind="person"))
     w = World("probe", (-50, -50, 60, 60), obs, (0.0, 0.0, 0.0), (9.0, 9.0))
     rng = np.random.default_rng(3)
     for _ in range(200):
         P, Q = rng.uniform(0, 9, (2, 3, 2))
-        assert _clearance(obs, P, Q) == pytest.approx(segments_clearance(w, P, Q).min(), abs=1e-12)
+        assert _clearance(_gap_arrays(obs), P, Q) == pytest.approx(segments_clearance(w, P, Q).min(), abs=1e-12)
 
 
 def _numpy_project(route, xy, s_min=0.0, s_max=np.inf):
@@ -275,7 +275,7 @@ def _numpy_clearance(obstacles, P, Q):
 
 
 def test_route_clearance_is_the_numpy_formulation_bit_for_bit():
-    from fahp.route import _clearance
+    from fahp.route import _clearance, _gap_arrays
     from fahp.world import Polygon
 
     rng = np.random.default_rng(8)
@@ -299,7 +299,7 @@ def test_route_clearance_is_the_numpy_formulation_bit_for_bit():
             Q[0] = P[0]  # a zero-length segment
         if case % 7 == 0 and n > 1:
             P[:] = P[0]  # a fan from one point
-        got, want = _clearance(obs, P, Q), _numpy_clearance(obs, P, Q)
+        got, want = _clearance(_gap_arrays(obs), P, Q), _numpy_clearance(obs, P, Q)
         assert got == want, (case, got, want)
 
 
