@@ -426,10 +426,10 @@ def default_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None, p
     dense = n // 5 if dense is None else validate.integer(dense, "dense", minimum=0)
     jobs = [(base_seed + i, None) for i in range(n)] + [(base_seed + n + i, "dense") for i in range(dense)]
     if validate.integer(processes, "processes", minimum=1) == 1:
-        return [generate_world(seed) if kind is None else generate_world(seed, kind=kind) for seed, kind in jobs]
+        return [generate_world(seed, kind) for seed, kind in jobs]
 
     def draw(job):
-        w = generate_world(job[0]) if job[1] is None else generate_world(job[0], kind=job[1])
+        w = generate_world(*job)
         return w, shortest_path(w)
 
     made = ordered_map(draw, jobs, processes)
