@@ -290,9 +290,9 @@ def unicycle_plant(name: str = "unicycle") -> ct.NonlinearIOSystem:
     )
 
 
-def _controller_functions(goal, gains, limits, tau, stop_radius, parts=False):
-    """Validated update and output functions of :func:`polar_controller` (see there); with ``parts``,
-    the reference law and the limits ``(v_max, omega_max, a_max, alpha_max, tau)`` they use instead."""
+def _reference_law(goal, gains, limits, tau, stop_radius):
+    """The validated reference law ``reference(pose) -> (v_ref, w_ref)`` of :func:`polar_controller`
+    (see there), and the ``(v_max, omega_max, a_max, alpha_max, tau)`` its velocity loop uses."""
     goal = validate.pose(goal, "goal", sizes=(2, 3))
     if not isinstance(gains, PolarGains):
         raise TypeError(f"gains must be a PolarGains, got {type(gains).__name__}")
@@ -327,6 +327,13 @@ def _controller_functions(goal, gains, limits, tau, stop_radius, parts=False):
         w_ref = min(max(k_alpha * alpha + k_beta * beta, -w_max), w_max)
         return v_ref, w_ref
 
+    return reference, (v_max, w_max, a_max, al_max, tau)
+
+
+def _controller_functions(goal, gains, limits, tau, stop_radius):
+    """Validated update and output functions of :func:`polar_controller` (see there)."""
+    reference, (v_max, w_max, a_max, al_max, tau) = _reference_law(goal, gains, limits, tau, stop_radius)
+
     def update(t, x, u, params):
         v_ref, w_ref = reference(u)
         return np.array(
@@ -339,8 +346,6 @@ def _controller_functions(goal, gains, limits, tau, stop_radius, parts=False):
     def output(t, x, u, params):
         return np.array([min(max(x[0], 0.0), v_max), min(max(x[1], -w_max), w_max)])
 
-    if parts:
-        return reference, (v_max, w_max, a_max, al_max, tau)
     return update, output
 
 
@@ -489,8 +494,7 @@ def _fused_loop(goal, gains, limits, tau, stop_radius) -> ct.NonlinearIOSystem:
     are called directly on the same values. States ``(x, y, theta, v,
     omega)``; the outputs are the states (only the states are used).
     """
-    reference, (v_max, w_max, a_max, al_max, tau) = _controller_functions(goal, gains, limits, tau, stop_radius,
-                                                                          parts=True)
+    reference, (v_max, w_max, a_max, al_max, tau) = _reference_law(goal, gains, limits, tau, stop_radius)
 
     def rhs(t, x, u, params):
         # The interconnection's numbers, on scalars: the controller's output (saturated, plus 0.0 as the
