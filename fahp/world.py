@@ -505,6 +505,12 @@ class World:
         return _readonly(np.concatenate(owner + [np.full(4, -1)]).astype(int))
 
     @cached_property
+    def surface_owner(self) -> np.ndarray:
+        """:attr:`segment_owner` then :attr:`circle_owner`: the obstacle of each surface the clearance
+        queries measure, edges first, shape (M + K,); -1 for walls."""
+        return _readonly(np.concatenate([self.segment_owner, self.circle_owner]))
+
+    @cached_property
     def circles(self) -> np.ndarray:
         """Circular obstacles as rows ``[cx, cy, r]``, shape (K, 3) [m]."""
         rows = [(ob.x, ob.y, ob.radius) for ob in self.obstacles if isinstance(ob, Circle)]
@@ -1003,7 +1009,7 @@ def _nearest_surface(world: World, p: np.ndarray) -> tuple[np.ndarray, np.ndarra
     a, e, _, _, _ = world.segment_geometry
     dist, k = np.empty(len(p)), np.empty(len(p), dtype=np.int64)
     points_nearest(np.ascontiguousarray(p), a, e, world.circles, dist, k)  # argmin over edges, then circles
-    return dist, np.concatenate([world.segment_owner, world.circle_owner])[k]
+    return dist, world.surface_owner[k]
 
 
 def clearance(world: World, points) -> np.ndarray:
@@ -1047,11 +1053,9 @@ def _segments_clearance(world: World, P: np.ndarray, Q: np.ndarray, keep=None) -
     """
     P = np.ascontiguousarray(P)
     a, e, _, _, _ = world.segment_geometry
-    c = world.circles
-    owners = np.concatenate([world.segment_owner, world.circle_owner])
+    c, owners = world.circles, world.surface_owner
     if keep is not None:
-        a, e, c = a[keep[0]], e[keep[0]], c[keep[1]]
-        owners = np.concatenate([world.segment_owner[keep[0]], world.circle_owner[keep[1]]])
+        a, e, c, owners = a[keep[0]], e[keep[0]], c[keep[1]], owners[np.concatenate(keep)]
     # Per segment the least segment_distance to the edges and distance to the solid discs (from the
     # centre to the segment, less r, at least 0), and its argmin; inf and -1 if everything was culled
     # (only the endpoint tests below remain).
