@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .compiled import jit
+from .compiled import inline, jit
 from .geometry import wrap_angle
 from .lrf import LRF, scan
 from .pointmap import PointMap, window_hits
@@ -378,6 +378,12 @@ class _Geometry(NamedTuple):
     brake_sinc: np.ndarray  # (nw, nb): sinc of each braking step's half turn, per omega
 
 
+@inline
+def _sinc1(x):
+    """:func:`_sinc` of one number, in compiled loops."""
+    return np.sin(x) / x if x != 0 else 1.0
+
+
 @jit
 def _omega_tables(ws, t, alpha_max, dt, half, sinc, brake_th, brake_half, brake_sinc):
     """The per-yaw-rate tables of :func:`_window_geometry`, numpy's expressions element by element.
@@ -394,7 +400,7 @@ def _omega_tables(ws, t, alpha_max, dt, half, sinc, brake_th, brake_half, brake_
         for s in range(1, t.shape[0]):
             x = w * (0.5 * t[s])
             half[j, s - 1] = x
-            sinc[j, s - 1] = np.sin(x) / x if x != 0 else 1.0
+            sinc[j, s - 1] = _sinc1(x)
         sign = 1.0 if w > 0 else (-1.0 if w < 0 else 0.0)  # np.sign: 0.0 for either zero
         brake_th[j, 0] = 0.0
         turned = 0.0
@@ -405,7 +411,7 @@ def _omega_tables(ws, t, alpha_max, dt, half, sinc, brake_th, brake_half, brake_
             brake_th[j, k + 1] = turned
             h = 0.5 * d
             brake_half[j, k] = h
-            brake_sinc[j, k] = np.sin(h) / h if h != 0 else 1.0
+            brake_sinc[j, k] = _sinc1(h)
 
 
 @lru_cache(maxsize=16)
@@ -601,7 +607,7 @@ def _arc(x0, y0, th0, v, w, dt, n, out):
     h = dt / n
     dth = w * h
     half = 0.5 * dth
-    chord = v * h * (np.sin(half) / half if half != 0 else 1.0)  # v dt times _sinc(dth / 2)
+    chord = v * h * _sinc1(half)  # v dt times _sinc(dth / 2)
     out[0, 0] = x0 + 0.0
     out[0, 1] = y0 + 0.0
     out[0, 2] = th0 + 0.0
