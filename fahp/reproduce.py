@@ -87,9 +87,10 @@ def _stable_widget_ids(nb):
     return nbformat.reads(text, as_version=4)
 
 
-#: Notebooks a parallel ``reproduce`` starts first, in this order: the benchmark (08) and the placements
-#: with Table 8 (07) are three quarters of its time, so the short ones fill the cores round them.
-_LONGEST_FIRST = ("08-", "07-")
+#: Notebooks a parallel ``reproduce`` starts first, in this order: the placements with Table 8 and the
+#: GIFs (07) and the benchmark's re-run sample (08) are two thirds of its time, so the short ones fill
+#: the cores round them.
+_LONGEST_FIRST = ("07-", "08-")
 
 
 def _longest_first(nbs):

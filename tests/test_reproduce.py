@@ -55,7 +55,7 @@ def test_reproduce_failure_is_one_line_and_starts_nothing_more(tmp_path, monkeyp
     assert cli.main(["reproduce", "--jobs", str(jobs)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["error: 08-benchmark.ipynb: cell 3 failed: ZeroDivisionError"]
-    # Serially 08 comes after 01-07 and stops the run; in parallel it starts first, beside 07, and
+    # Serially 08 comes after 01-07 and stops the run; in parallel it starts at once, beside 07, and
     # nothing more is started once it has failed (07, still running, finishes).
     if jobs == 1:
         assert started == ["01", "02", "03", "07", "08"]
@@ -77,7 +77,7 @@ def test_longest_first_moves_only_the_long_notebooks():
     from fahp import reproduce
 
     nbs = [Path(f"{n}.ipynb") for n in ("01-a", "02-b", "07-c", "08-d", "09-e")]
-    assert [p.name[:2] for p in reproduce._longest_first(nbs)] == ["08", "07", "01", "02", "09"]
+    assert [p.name[:2] for p in reproduce._longest_first(nbs)] == ["07", "08", "01", "02", "09"]
     assert [p.name[:2] for p in reproduce._longest_first(nbs[:2])] == ["01", "02"]
 
 

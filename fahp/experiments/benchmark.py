@@ -24,7 +24,7 @@ from .parallel import ordered_map
 
 __all__ = ["PLANNERS", "MAX_STEPS", "CRITERIA", "FLOAT_FORMAT", "run_planner", "run_one", "run_benchmark",
            "summary", "family_table", "failure_causes", "by_family", "causes_by_family", "ratio_groups", "check_criteria",
-           "quick_worlds",
+           "quick_worlds", "CHECK_EVERY", "sample_worlds",
            "write_csv", "check_against"]
 
 FLOAT_FORMAT = "%.6f"  #: how :func:`write_csv` writes floats (``benchmark.csv`` and the CLI's CSVs)
@@ -318,6 +318,32 @@ def quick_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None) -> 
     seeds = sorted(first.values())
     worlds = [generate_world(base_seed + i) for i in seeds]
     return worlds + ([generate_world(base_seed + n, kind="dense")] if dense else [])
+
+
+#: Notebook 08 runs every ``CHECK_EVERY``-th world of the default set again (40 of the 240) and checks its
+#: rows against ``benchmark.csv``; the whole sweep is ``python -m fahp benchmark --worlds 200``.
+CHECK_EVERY = 6
+
+
+def sample_worlds(every: int, n: int = 200, base_seed: int = 0, dense: int | None = None) -> list:
+    """Every ``every``-th world of ``default_worlds(n, base_seed, dense)``: positions 0, ``every``, 2 ``every``, ...
+
+    Only those worlds are generated (a dense world at position ``p >= n`` is
+    ``generate_world(base_seed + p, kind="dense")``, as in ``default_worlds``); returned in its order.
+
+    Raises
+    ------
+    ValueError
+        On a non-positive ``every`` or a negative or non-integer ``n``, ``base_seed`` or ``dense``.
+    """
+    from .. import validate
+    from .generate import generate_world
+
+    every = validate.integer(every, "every", minimum=1)
+    n = validate.integer(n, "n", minimum=0)
+    base_seed = validate.integer(base_seed, "base_seed", minimum=0)
+    dense = n // 5 if dense is None else validate.integer(dense, "dense", minimum=0)
+    return [generate_world(base_seed + p, None if p < n else "dense") for p in range(0, n + dense, every)]
 
 
 def write_csv(df: pd.DataFrame, path=None) -> str | None:

@@ -23,7 +23,7 @@ from ..planners.shortest import shortest_path
 from ..sim.robot import LRF, Robot
 from ..sim.shapes import Circle, Obstacle, Rect, World
 
-__all__ = ["KINDS", "KIND_CYCLE", "generate_world", "default_worlds", "world_kind"]
+__all__ = ["KINDS", "KIND_CYCLE", "generate_world", "default_worlds", "world_kind", "named"]
 
 #: The kinds of generated world. ``"dense"`` is not in :data:`KIND_CYCLE`:
 #: :func:`default_worlds` adds dense worlds after the cycled ones.
@@ -362,6 +362,20 @@ def generate_world(seed: int, kind: str | None = None, size=(30, 40)) -> World:
         if _valid(world):
             return world
     raise RuntimeError(f"no valid {kind} world for seed {seed} in {_MAX_ATTEMPTS} attempts")
+
+
+def named(name: str) -> World:
+    """The generated world called ``name`` (``"gen-{seed:04d}-{kind}"``, as :func:`generate_world` names it).
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not such a name.
+    """
+    parts = name.split("-", 2) if isinstance(name, str) else []
+    if len(parts) != 3 or parts[0] != "gen" or not parts[1].isdigit() or parts[2] not in KINDS:
+        raise ValueError(f"not the name of a generated world ('gen-SSSS-KIND', KIND one of {', '.join(KINDS)}): {name!r}")
+    return generate_world(int(parts[1]), parts[2])
 
 
 def default_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None, processes: int = 1) -> list[World]:

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import collections
+
 import numpy as np
 import pandas as pd
+
 import pytest
 
 from fahp.experiments import benchmark
@@ -109,6 +112,36 @@ def test_quick_worlds_small_sets_and_errors():
         benchmark.quick_worlds(-1)
     with pytest.raises(ValueError, match="dense"):
         benchmark.quick_worlds(5, dense=1.5)
+
+
+def test_sample_worlds_are_every_kth_world_of_the_default_set():
+    from fahp.experiments.generate import default_worlds
+    from fahp.sim.io import world_to_dict
+
+    full = default_worlds(10, dense=3)  # positions 0..9 cycled, 10..12 dense
+    got = benchmark.sample_worlds(4, 10, dense=3)
+    assert [w.name for w in got] == ["gen-0000-aisles", "gen-0004-long_wall", "gen-0008-narrow", "gen-0012-dense"]
+    assert [world_to_dict(w) for w in got] == [world_to_dict(full[p]) for p in (0, 4, 8, 12)]
+    assert [w.name for w in benchmark.sample_worlds(1, 2, base_seed=7, dense=1)] == [
+        "gen-0007-aisles", "gen-0008-narrow", "gen-0009-dense"]
+    assert benchmark.sample_worlds(3, 0, dense=0) == []
+
+
+def test_the_notebooks_sample_covers_every_family_of_the_default_set():
+    from fahp.experiments.generate import world_kind
+
+    names = [w.name for w in benchmark.sample_worlds(benchmark.CHECK_EVERY)]
+    assert len(names) == 40 and names[0] == "gen-0000-aisles" and names[-1] == "gen-0234-dense"
+    kinds = collections.Counter(n.split("-", 2)[2] for n in names)
+    assert kinds == {"aisles": 14, "u_trap": 7, "narrow": 7, "long_wall": 6, "dense": 6}
+    assert world_kind(benchmark.sample_worlds(benchmark.CHECK_EVERY, 0, dense=1)[0]) == "dense"
+
+
+@pytest.mark.parametrize("every, kwargs, match", [(0, {}, "every"), (1.5, {}, "every"), (2, {"n": -1}, "n"),
+                                                  (2, {"base_seed": -3}, "base_seed"), (2, {"dense": -1}, "dense")])
+def test_sample_worlds_errors(every, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        benchmark.sample_worlds(every, **kwargs)
 
 
 def rows():

@@ -79,6 +79,20 @@ def test_name_and_description():
     assert world_kind(w) == "u_trap"
 
 
+def test_named_regenerates_a_world_from_its_name():
+    assert gen.named("gen-0003-narrow") == generate_world(3)
+    assert gen.named("gen-0010-dense") == generate_world(10, kind="dense")
+    assert gen.named("gen-0010-dense") != generate_world(10)
+    assert gen.named(generate_world(7).name) == generate_world(7)
+
+
+@pytest.mark.parametrize("name", ["gen-12-plaza", "factory", "gen-0003", "gen--1-aisles", "gen-x1-aisles",
+                                  "gen-0003-narrow-x", "", None, 3])
+def test_named_refuses_other_names(name):
+    with pytest.raises(ValueError, match="generated world"):
+        gen.named(name)
+
+
 def test_explicit_kind():
     for kind in KINDS:
         w = generate_world(5, kind=kind)
