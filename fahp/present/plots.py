@@ -246,14 +246,27 @@ def mark_end(ax, result, label: bool = True, color="k"):
     return ax
 
 
-def compare_paths(ax, runs: dict, lw: float = 1.0, ends: bool = True):
+#: [pt] how much wider each run is than the next one in a stacked :func:`compare_paths`
+STACK_STEP = 0.4
+
+
+def compare_paths(ax, runs: dict, lw: float = 1.0, ends: bool = True, stack: bool = False):
     """Draw several runs (``{name: NavigationResult}``), each in its colour and line style.
 
     Runs that did not reach the target get their end marked (:func:`mark_end`),
-    e.g. the unicycle baseline's protective stop.
+    e.g. the unicycle baseline's protective stop. ``stack=True`` draws them
+    solid and nested instead, for paths that coincide: the shortest path widest
+    (``lw`` + (n - 1) :data:`STACK_STEP`), each longer one :data:`STACK_STEP`
+    narrower and on top, so every run sharing a stretch shows as a band and
+    the long detours stay thin.
     """
-    for name, r in runs.items():
-        ax.plot(r.path[:, 0], r.path[:, 1], color=COLORS.get(name), ls=LINESTYLES.get(name, "-"), lw=lw, label=name)
+    n = len(runs)
+    length = [float(np.hypot(*np.diff(np.asarray(r.path)[:, :2], axis=0).T).sum()) for r in runs.values()]
+    rank = np.argsort(np.argsort(length, kind="stable"), kind="stable")  # 0: the shortest
+    for i, (name, r) in enumerate(runs.items()):
+        style = dict(ls="-", lw=lw + (n - 1 - rank[i]) * STACK_STEP, zorder=2 + rank[i] / n,
+                     solid_capstyle="butt") if stack else dict(ls=LINESTYLES.get(name, "-"), lw=lw)
+        ax.plot(r.path[:, 0], r.path[:, 1], color=COLORS.get(name), label=name, **style)
         if ends:
             mark_end(ax, r, color=COLORS.get(name, "k"))
     return ax
@@ -298,7 +311,7 @@ def differing_region(path_list, tol: float = 0.3, pad: float = 1.5, spacing: flo
             float(first[1] + size / 2))
 
 
-def zoom(ax, main, w, runs: dict, region=None, lw: float = 1.4):
+def zoom(ax, main, w, runs: dict, region=None, lw: float = 1.4, stack: bool = False):
     """Draw ``runs`` on ``ax`` enlarged to ``region`` and mark that region on the ``main`` axes.
 
     Parameters
@@ -310,10 +323,12 @@ def zoom(ax, main, w, runs: dict, region=None, lw: float = 1.4):
         ``{name: NavigationResult}``.
     region : (x0, x1, y0, y1), optional
         Default :func:`differing_region` of the runs' paths.
+    lw, stack : float, bool
+        As :func:`compare_paths`.
     """
     region = differing_region([r.path for r in runs.values()]) if region is None else region
     world(ax, w, route=False, labels=True)
-    compare_paths(ax, runs, lw=lw)
+    compare_paths(ax, runs, lw=lw, stack=stack)
     ax.set_xlim(region[:2])
     ax.set_ylim(region[2:])
     main.indicate_inset((region[0], region[2], region[1] - region[0], region[3] - region[2]), inset_ax=ax,
@@ -621,7 +636,8 @@ def _legend_below(fig, handles, ncol=4):
     fig.legend(handles=handles, loc="outside lower center", ncol=ncol, fontsize=6)
 
 
-def paths_figure(w, panels: dict, height: float = 6.2, key=("station", "person", "box", "start", "target")):
+def paths_figure(w, panels: dict, height: float = 6.2, key=("station", "person", "box", "start", "target"),
+                 stack: bool = False):
     """Figures 10, 12, 14: one hall per panel of runs, then a zoom where the first panel's paths differ.
 
     Parameters
@@ -635,6 +651,9 @@ def paths_figure(w, panels: dict, height: float = 6.2, key=("station", "person",
     key : tuple
         Obstacle kinds etc. for the legend (:func:`world_key`), drawn below the
         axes with the runs' lines, off the hall.
+    stack : bool
+        Draw every panel's runs as nested bands (:func:`compare_paths`), for
+        runs that share stretches of path.
 
     Returns
     -------
@@ -646,12 +665,13 @@ def paths_figure(w, panels: dict, height: float = 6.2, key=("station", "person",
     fig, axes = plt.subplots(1, n + 1, figsize=(min(FULL, 1.9 * (n + 1) + 0.4), height))
     for k, (ax, (title, runs)) in enumerate(zip(axes, panels.items())):
         world(ax, w, route=False)
-        compare_paths(ax, runs, lw=0.9)
+        compare_paths(ax, runs, lw=0.6 if stack else 0.9, stack=stack)
         ax.set_title(title)
         if k:
             ax.set_ylabel("")
     first, last = next(iter(panels.values())), list(panels.values())[-1]
-    zoom(axes[-1], axes[-2], w, last, region=differing_region([r.path for r in first.values()]))
+    zoom(axes[-1], axes[-2], w, last, region=differing_region([r.path for r in first.values()]),
+         lw=1.0 if stack else 1.4, stack=stack)
     axes[-1].set_title(f"({'abcdefg'[n]}) zoom where they differ" if n > 1 else "zoom where they differ")
     axes[-1].set_ylabel("")
     _legend_below(fig, axes[-2].get_legend_handles_labels()[0] + world_key(key), ncol=4 if n > 1 else 3)

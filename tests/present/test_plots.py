@@ -68,6 +68,29 @@ def test_mark_end_marks_only_unfinished_runs():
     assert ax.texts[0].get_text() == "e-stop"
 
 
+def test_compare_paths_keeps_each_methods_style_unless_stacked():
+    runs = {"AHP_dist": run([[0, 0], [0, 10]]), "FAHP_dist": run([[0, 0], [0, 10]], name="FAHP_dist")}
+    fig, ax = plt.subplots()
+    plots.compare_paths(ax, runs, lw=0.9)
+    assert [line.get_linewidth() for line in ax.lines] == [0.9, 0.9]
+    assert ax.lines[1].get_linestyle() != "-"  # FAHP_dist's dotted style
+    assert [line.get_label() for line in ax.lines] == ["AHP_dist", "FAHP_dist"]
+
+
+def test_stacked_paths_are_nested_shortest_widest_in_the_given_order():
+    # lengths 10, 30, 20 m: the 10 m run widest, the 30 m run narrowest and on top; the legend keeps the order
+    runs = {"A": run([[0, 0], [0, 10]], name="A"), "B": run([[0, 0], [0, 30]], name="B"),
+            "C": run([[0, 0], [0, 20]], name="C")}
+    fig, ax = plt.subplots()
+    plots.compare_paths(ax, runs, lw=0.6, stack=True)
+    assert [line.get_label() for line in ax.lines] == ["A", "B", "C"]
+    assert [line.get_linewidth() for line in ax.lines] == pytest.approx([0.6 + 2 * plots.STACK_STEP, 0.6,
+                                                                          0.6 + plots.STACK_STEP])
+    assert {line.get_linestyle() for line in ax.lines} == {"-"}
+    z = [line.get_zorder() for line in ax.lines]
+    assert z[0] < z[2] < z[1]
+
+
 def test_tfn_ticks_put_the_names_on_the_ticks():
     fig, ax = plt.subplots()
     plots.tfn_ticks(ax, (3.5, 4.0, 4.5))
