@@ -109,15 +109,15 @@ def test_cli_ahp_navigation_matches_the_committed_result(tmp_path):
     assert res["path"] == committed["path"] and res["d"] is None and res["weights"] == committed["weights"]
 
 
-def test_summary_splits_table5_rank1_into_forced_and_unforced():
+def test_summary_splits_table5_rank1_into_forced_and_chosen():
     from fahp.experiments import sensitivity
     from fahp.present import report
 
     # the target bearing (-73.72 deg, alternative 184) is fitted to the paper's rank 1 at d <= 0.7
     assert sensitivity.forced_d(report.paper_table("table5")) == [0.5, 0.6, 0.7]
     lines = report.summary_lines()  # on the committed data/results
-    assert ("Table 5: rank 1 agrees at 5/11 values of d (3 forced by the fitted target bearing, 2 unforced), "
-            "whole top five at 0/11") in lines
+    assert ("Table 5: rank 1 agrees at 5/11 values of d (3 forced by the fitted target bearing, 2 by the choice "
+            "of O2), whole top five at 0/11") in lines
     assert "Table 6: rank 1 agrees at 0/11 values of d, whole top five at 0/11" in lines
 
 
@@ -128,7 +128,7 @@ def test_summary_counts_a_copy_of_the_paper_as_three_forced(tmp_path, monkeypatc
     report.paper_table("table5").to_csv(tmp_path / "table5.csv", index=False)
     monkeypatch.setattr(paths, "RESULTS", tmp_path)
     assert report.summary_lines() == ["Table 5: rank 1 agrees at 11/11 values of d (3 forced by the fitted target "
-                                      "bearing, 8 unforced), whole top five at 11/11"]
+                                      "bearing, 8 by the choice of O2), whole top five at 11/11"]
 
 
 def test_docs_cli_lists_every_status_the_code_sets():

@@ -174,10 +174,10 @@ def summary_lines() -> list[str]:
             paper = paper_table(name)
             c = compare_ranks(pd.read_csv(ours), paper)
             agree = f"rank 1 agrees at {int(c['rank 1 agrees'].sum())}/{len(c)} values of d"
-            if name == "table5":  # the target bearing is fitted to this table's rank 1: those agreements are forced
+            if name == "table5":  # the bearing is fitted to some rows, the O2 reading chosen for the rest (notebook 04)
                 forced = c["rank 1 agrees"] & c["d"].isin(sensitivity.forced_d(paper))
                 agree += (f" ({int(forced.sum())} forced by the fitted target bearing, "
-                          f"{int((c['rank 1 agrees'] & ~forced).sum())} unforced)")
+                          f"{int((c['rank 1 agrees'] & ~forced).sum())} by the choice of O2)")
             lines.append(f"Table {name[-1]}: {agree}, whole top five at {int(c['sequence agrees'].sum())}/{len(c)}")
     t8 = paths.RESULTS / "table8.csv"
     if t8.exists():
