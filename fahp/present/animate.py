@@ -7,8 +7,9 @@ coloured by their score (Eq. 10) and the chosen sub-goal, recomputed by
 :func:`fahp.planners.subgoal.trace` from the inputs the run decided on
 (:func:`evaluations`), so it shows the decision that was made. :func:`dense_gif`
 draws planners with a dense path (APF, DWA, the unicycle): the robot and its
-LRF fan at evenly spaced poses. GIFs are written with matplotlib's
-PillowWriter at a modest size and are byte-for-byte reproducible.
+LRF fan at evenly spaced poses. Per frame only the close-up and the robot's
+trail are drawn over a kept background; GIFs are written with Pillow at a modest
+size and are byte-for-byte reproducible.
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ def _layout(world, size):
     ax_all.set_xlabel("")
     ax_all.set_ylabel("")
     ax_all.tick_params(labelsize=6)
+    ax.set_title("decision", fontsize=7)  # a line for the frames' titles, kept by the layout
     return fig, ax_all, ax
 
 
@@ -80,25 +82,39 @@ class _Frame:
                         + list(self.ax.texts[n_text:]) + list(self.ax.patches[n_patch:]))
 
 
-def _write(fig, draw_frame, frames: int, name: str, fps: float, dpi: int) -> str:
+def _write(fig, draw_frame, frames: int, name: str, fps: float, dpi: int, close_up, overlay) -> str:
     """Draw ``frames`` frames with ``draw_frame(k)`` and write them as ``figures/<name>.gif``.
 
-    A plain loop over PillowWriter.grab_frame draws each frame once
-    (FuncAnimation.save draws it three times).
+    Only what moves is drawn per frame: the figure without the ``close_up`` axes and the
+    ``overlay`` artists (the trail and the robot in the whole hall) is drawn once and kept as a
+    background; each frame restores it and draws the close-up (its ticks and title included) and the
+    overlay onto it. The frames go to Pillow as PillowWriter passes them (RGB without transparency,
+    one duration, looping).
     """
+    from PIL import Image
     import matplotlib.pyplot as plt
-    from matplotlib.animation import PillowWriter
 
     paths.FIGURES.mkdir(parents=True, exist_ok=True)
     out = paths.FIGURES / f"{name}.gif"
+    fig.set_dpi(dpi)
     fig.canvas.draw()  # lay out once, then keep the layout: constrained layout per frame is slow
     fig.set_layout_engine("none")
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, out, dpi):
-        for k in range(frames):
-            draw_frame(k)
-            writer.grab_frame()
+    for a in (close_up, *overlay):
+        a.set_animated(True)  # left out of the figure's own draw
+    fig.canvas.draw()
+    canvas = fig.canvas
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for k in range(frames):
+        draw_frame(k)
+        canvas.restore_region(background)
+        fig.draw_artist(close_up)
+        for a in overlay:
+            a.axes.draw_artist(a)
+        im = Image.fromarray(np.asarray(canvas.buffer_rgba()).copy(), "RGBA")
+        images.append(im if im.getextrema()[3][0] < 255 else im.convert("RGB"))
     plt.close(fig)
+    images[0].save(out, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
     return paths.relative(out)
 
 
@@ -184,7 +200,7 @@ def subgoal_gif(world, planner, result, name: str, fps: float = 3, dpi: int = 90
         local.end()
         ax.set_title(title, fontsize=7)
 
-    return _write(fig, frame, len(shown), name, fps, dpi)
+    return _write(fig, frame, len(shown), name, fps, dpi, ax, (trail, here))
 
 
 def dense_gif(world, result, name: str, frames: int = 40, fps: float = 6, dpi: int = 90,
@@ -231,4 +247,4 @@ def dense_gif(world, result, name: str, frames: int = 40, fps: float = 6, dpi: i
         else:
             ax.set_title(f"{who}: {travelled[k]:.1f} m travelled", fontsize=7)
 
-    return _write(fig, frame, len(idx), name, fps, dpi)
+    return _write(fig, frame, len(idx), name, fps, dpi, ax, (trail, here))
