@@ -1,8 +1,9 @@
 """The test suite's root: notebooks executed by nbmake run in quick mode (fahp.paths.QUICK), marked slow.
 
-Their kernels inherit this environment. The long sweeps of notebooks 07 and 08 then
-recompute a seeded subset and assert that it equals the committed CSV rows, and no
-figure or table is rewritten; ``python -m fahp reproduce`` runs everything in full.
+Their kernels inherit this environment. Notebook 07's placements and the samples of the
+sweeps (notebooks 08, 11) are then smaller and asserted equal to the committed CSV rows,
+every other table is checked against the committed file (``fahp.paths.write_result``), and
+no figure or table is rewritten; ``python -m fahp reproduce`` runs the notebooks in full mode.
 """
 
 import os

@@ -342,7 +342,9 @@ def build_parser() -> argparse.ArgumentParser:
                                 "reproduce the notebooks, compute weights, navigate a world, run the benchmark.")
     sub = p.add_subparsers(dest="command", required=True)
 
-    r = sub.add_parser("reproduce", help="execute every notebook (several at once, the longest first) and regenerate every figure and table")
+    r = sub.add_parser("reproduce", help="execute every notebook (several at once, the longest first) and regenerate "
+                                         "every figure and table; the benchmark and robustness CSVs are checked on a "
+                                         "seeded sample")
     r.add_argument("--only", nargs="*", metavar="NN", help="run only notebooks whose name starts with these prefixes")
     r.add_argument("--timeout", type=int, default=1800, help="per-cell timeout [s] (default 1800)")
     r.add_argument("--jobs", type=int, default=None,
@@ -387,7 +389,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_planner_flags(n)
     n.set_defaults(func=_cmd_navigate)
 
-    b = sub.add_parser("benchmark", help="every planner on generated worlds (notebook 08: --worlds 200, 240 worlds)")
+    b = sub.add_parser("benchmark", help="every planner on generated worlds (notebook 08's table: --worlds 200 "
+                                         "--out data/results/benchmark.csv, 240 worlds)")
     b.add_argument("--worlds", type=int, default=1000,
                    help="N cycled worlds of the four kinds, and N/5 dense fields after them (default 1000: 1200 worlds)")
     b.add_argument("--base-seed", type=int, default=0, help="seed of the first world, >= 0 (default 0)")

@@ -1,4 +1,4 @@
-"""Hostile but fair input (issue 10): every bad input a one-line error, every run bounded.
+"""Hostile but fair input: every bad input a one-line error, every run bounded.
 
 Command-line cases run the real ``python -m fahp`` in a subprocess with a
 30 s limit and 1 GB of address space; they must exit 2 with one line on stderr

@@ -321,7 +321,8 @@ def quick_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None) -> 
 
 
 #: Notebook 08 runs every ``CHECK_EVERY``-th world of the default set again (40 of the 240) and checks its
-#: rows against ``benchmark.csv``; the whole sweep is ``python -m fahp benchmark --worlds 200``.
+#: rows against ``benchmark.csv``; the whole sweep is
+#: ``python -m fahp benchmark --worlds 200 --out data/results/benchmark.csv``.
 CHECK_EVERY = 6
 
 
@@ -355,8 +356,8 @@ def check_against(df: pd.DataFrame, path) -> int:
     """Assert that the rows of ``df`` equal those of the same worlds in the CSV at ``path``.
 
     ``df`` goes through :func:`write_csv` and both sides are read as text, so
-    it is compared with exactly what the full run writes, cell by cell (the
-    quick mode of notebook 08).
+    it is compared with exactly what the full run writes, cell by cell (notebook
+    08's re-run sample).
 
     Returns
     -------

@@ -15,6 +15,7 @@ redrawn from the same generator. The kind and seed are in the description
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -372,10 +373,11 @@ def named(name: str) -> World:
     ValueError
         If ``name`` is not such a name.
     """
-    parts = name.split("-", 2) if isinstance(name, str) else []
-    if len(parts) != 3 or parts[0] != "gen" or not parts[1].isdigit() or parts[2] not in KINDS:
+    m = re.fullmatch(r"gen-(\d{4,})-([a-z_]+)", name, re.ASCII) if isinstance(name, str) else None
+    world = generate_world(int(m[1]), m[2]) if m and m[2] in KINDS else None
+    if world is None or world.name != name:  # e.g. a seed written with too many leading zeros
         raise ValueError(f"not the name of a generated world ('gen-SSSS-KIND', KIND one of {', '.join(KINDS)}): {name!r}")
-    return generate_world(int(parts[1]), parts[2])
+    return world
 
 
 def default_worlds(n: int = 200, base_seed: int = 0, dense: int | None = None, processes: int = 1) -> list[World]:

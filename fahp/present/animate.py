@@ -88,14 +88,17 @@ def _write(fig, draw_frame, frames: int, name: str, fps: float, dpi: int, close_
     Only what moves is drawn per frame: the figure without the ``close_up`` axes and the
     ``overlay`` artists (the trail and the robot in the whole hall) is drawn once and kept as a
     background; each frame restores it and draws the close-up (its ticks and title included) and the
-    overlay onto it. The frames go to Pillow as PillowWriter passes them (RGB without transparency,
-    one duration, looping).
+    overlay onto it, so the overlay lies over everything of its axes, whatever the zorders. The
+    frames go to Pillow as PillowWriter passes them (RGB without transparency, one duration, looping).
     """
-    from PIL import Image
     import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
 
     paths.FIGURES.mkdir(parents=True, exist_ok=True)
     out = paths.FIGURES / f"{name}.gif"
+    if not hasattr(fig.canvas, "copy_from_bbox"):  # a vector or other backend: draw on a raster canvas
+        FigureCanvasAgg(fig)
     fig.set_dpi(dpi)
     fig.canvas.draw()  # lay out once, then keep the layout: constrained layout per frame is slow
     fig.set_layout_engine("none")
@@ -111,7 +114,7 @@ def _write(fig, draw_frame, frames: int, name: str, fps: float, dpi: int, close_
         fig.draw_artist(close_up)
         for a in overlay:
             a.axes.draw_artist(a)
-        im = Image.fromarray(np.asarray(canvas.buffer_rgba()).copy(), "RGBA")
+        im = Image.fromarray(np.asarray(canvas.buffer_rgba()).copy())  # (h, w, 4) uint8: RGBA
         images.append(im if im.getextrema()[3][0] < 255 else im.convert("RGB"))
     plt.close(fig)
     images[0].save(out, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)

@@ -83,7 +83,7 @@ def test_synthetic_extent_hand_computed(rm1):
 
 
 def test_textbook_extent_analysis_gives_zero_weights_at_d_08(rm1):
-    # The known fact: the textbook reading gives (1, 0, 0) at d = 0.8.
+    # A known fact: the textbook reading gives (1, 0, 0) at d = 0.8.
     np.testing.assert_allclose(fahp.extent_weights(fahp.fuzzify(rm1, 0.8)), [1, 0, 0])
 
 

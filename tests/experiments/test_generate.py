@@ -87,7 +87,8 @@ def test_named_regenerates_a_world_from_its_name():
 
 
 @pytest.mark.parametrize("name", ["gen-12-plaza", "factory", "gen-0003", "gen--1-aisles", "gen-x1-aisles",
-                                  "gen-0003-narrow-x", "", None, 3])
+                                  "gen-0003-narrow-x", "gen-3-narrow", "gen-00003-narrow", "gen-\u0663\u0663\u0663\u0663-narrow",
+                                  "gen-\u00b2\u00b2\u00b2\u00b2-narrow", "GEN-0003-narrow", "gen-0003-NARROW", "", None, 3])
 def test_named_refuses_other_names(name):
     with pytest.raises(ValueError, match="generated world"):
         gen.named(name)

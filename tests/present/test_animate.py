@@ -58,3 +58,49 @@ def test_dense_gif_samples_the_path(run, tmp_path, monkeypatch):
     animate.dense_gif(SMALL, r, "d", frames=4, dpi=40)
     with Image.open(tmp_path / "d.gif") as im:
         assert im.n_frames == 4
+
+
+def _two_axes():
+    import matplotlib.pyplot as plt
+
+    fig, (ax_all, ax) = plt.subplots(1, 2, figsize=(3.0, 1.6))
+    ax_all.add_patch(matplotlib.patches.Rectangle((2, 2), 3, 3, color="0.6"))
+    ax_all.set_xlim(0, 10)
+    ax_all.set_ylim(0, 10)
+    ax.plot([0, 10], [0, 10], color="C0")
+    ax.set_title("decision")
+    (trail,) = ax_all.plot([], [], color="C3", lw=2, zorder=10)
+    return fig, ax_all, ax, trail
+
+
+def _frame(ax, trail, k):
+    trail.set_data([1, 1 + k], [8, 8 - k])
+    ax.set_xlim(k, k + 4)
+    ax.set_ylim(k, k + 4)
+    ax.set_title(f"frame {k}")
+
+
+def test_a_kept_background_gives_the_frames_a_full_redraw_gives(tmp_path, monkeypatch):
+    # The GIF's frames are drawn over a background kept from the first draw; each must look as if the
+    # whole figure had been drawn for it (to within the GIF's palette).
+    monkeypatch.setattr(paths, "FIGURES", tmp_path)
+    fig, _, ax, trail = _two_axes()
+    animate._write(fig, lambda k: _frame(ax, trail, k), 3, "w", fps=2, dpi=60, close_up=ax, overlay=(trail,))
+    with Image.open(tmp_path / "w.gif") as im:
+        frames = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            frames.append(np.asarray(im.convert("RGB"), dtype=int))
+    assert len(frames) == 3
+    for k in range(3):
+        ref_fig, _, ref_ax, ref_trail = _two_axes()
+        ref_fig.set_dpi(60)
+        ref_fig.canvas.draw()
+        ref_fig.set_layout_engine("none")
+        _frame(ref_ax, ref_trail, k)
+        ref_fig.canvas.draw()
+        ref = np.asarray(Image.fromarray(np.asarray(ref_fig.canvas.buffer_rgba()).copy()).convert("RGB"), dtype=int)
+        assert ref.shape == frames[k].shape
+        off = np.abs(ref - frames[k]).max(axis=2) > 48  # beyond what the palette moves a colour
+        assert off.mean() < 0.002, (k, off.sum())
+    assert np.abs(frames[0] - frames[2]).max(axis=2).astype(bool).mean() > 0.01  # the frames do move
