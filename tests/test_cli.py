@@ -10,6 +10,7 @@ import pytest
 
 import fahp
 import fahp.paths
+import fahp.sim.io
 from fahp.planners.subgoal import Planner, navigate
 from fahp.planners.tracker import execute
 
