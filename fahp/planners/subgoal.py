@@ -31,7 +31,7 @@ from ..sim.robot import LRF, Robot
 from ..sim.shapes import World
 from .memory import PointMap, hit_points
 
-__all__ = ["PREFERENCES", "METHODS", "ROTATIONS", "Planner", "Evaluation", "paper_runs",
+__all__ = ["PREFERENCES", "METHODS", "ROTATIONS", "O1_READINGS", "Planner", "Evaluation", "paper_runs",
            "planner_meta", "objectives", "evaluate", "decision", "navigate", "LOOP_REVISITS", "LOOP_DISTANCE",
            "LOOP_HEADING", "feasible_beams", "candidate_radii", "Subgoal", "subgoal", "Decision", "trace"]
 
@@ -49,6 +49,11 @@ FEASIBILITIES = ("sensed", "oracle")
 #: What O3 measures: the rebuilt safety margin of Eq. 17 (the paper's), or the clearance of the move to
 #: the candidate from the sensed points, capped at :data:`fahp.model.CLEARANCE_CAP` (``FAHP_safe``).
 O3_READINGS = ("margin", "clearance")
+
+#: What O1 measures: the distance from the candidate to the target (Eq. 14, the paper's), or its excess over
+#: the least distance a move of the cycle's reach can leave, ``|t - p_n| - max(D - R, 0)`` (``FAHP_safe``;
+#: :data:`fahp.model.SAFE_DISTANCE`).
+O1_READINGS = ("distance", "excess")
 
 #: Two readings of O2 (Eq. 16). ``"turn"``: the rotation the robot makes to
 #: face the candidate, ``|P_n - theta_r|``. ``"printed"``: Eq. 16 as printed,
@@ -112,6 +117,11 @@ class Planner:
         [m] extra clearance demanded of the sensed points beyond the body's
         radius, >= 0. Default 0 (the paper's rows); ``FAHP_safe`` asks
         :data:`fahp.model.MARGIN`.
+    o1 : {"distance", "excess"}
+        What O1 measures (:data:`O1_READINGS`): the distance to the target
+        (Eq. 14, default), or its excess over the least a move of the cycle's
+        reach can leave (a cost whose zero is the candidate straight towards
+        the target, as O2's is the one straight ahead).
     o3 : {"margin", "clearance"}
         What O3 measures (:data:`O3_READINGS`): the rebuilt Eq. 17 (default),
         or the move's clearance from the sensed points beyond the body's
@@ -143,6 +153,7 @@ class Planner:
     max_steps: int = 400
     feasibility: str = "sensed"
     margin: float = 0.0
+    o1: str = "distance"
     o3: str = "margin"
     weights: np.ndarray = field(init=False, repr=False, compare=False)
     consistency: ahp.Consistency | None = field(init=False, repr=False, compare=False)
@@ -157,6 +168,8 @@ class Planner:
         if self.feasibility not in FEASIBILITIES:
             raise ValueError(f"feasibility must be one of {FEASIBILITIES}, got {self.feasibility!r}")
         object.__setattr__(self, "margin", validate.non_negative(self.margin, "margin"))
+        if self.o1 not in O1_READINGS:
+            raise ValueError(f"o1 must be one of {O1_READINGS}, got {self.o1!r}")
         if self.o3 not in O3_READINGS:
             raise ValueError(f"o3 must be one of {O3_READINGS}, got {self.o3!r}")
         if self.rotation not in ROTATIONS:
@@ -393,6 +406,9 @@ def _cycle(planner: Planner, pose, ranges, goal, reach: float, free_at: float, r
         return free, alt, None, None
     o = np.empty((3, alt.size))
     o[0], o[1] = objectives(pose, goal, lrf.relative_angles[alt], reach, planner.rotation)
+    if planner.o1 == "excess":  # the least |t - p_n| on the circle of radius reach is max(D - reach, 0)
+        least = max(math.hypot(float(goal[0]) - float(pose[0]), float(goal[1]) - float(pose[1])) - reach, 0.0)
+        o[0] = np.maximum(o[0] - least, 0.0)
     o[2] = safety_margin(free, lrf.resolution, reach, radius, planner.safety, beams=alt) if o3 is None else o3[alt]
     eps = model.cost_epsilon(radius, reach) if planner.cost == "epsilon" else (0.0, 0.0, 0.0)
     if pairwise:  # the explicit gamma x gamma matrices of Eqs. 6-8, for reference and benchmarks

@@ -362,6 +362,37 @@ def test_bad_adaptive_settings_raise():
         navigate(w, p, max_steps=5)
 
 
+def test_excess_o1_hand_computed():
+    from fahp.planners.subgoal import _cycle
+
+    lrf, pose, ranges = LRF(), np.zeros(3), np.full(LRF().beams, 2.0)
+    p = Planner(o1="excess")
+    _, _, o, _ = _cycle(p, pose, ranges, np.array([20.0, 0.0]), 1.0, 1.0, 0.3, lrf, None)
+    # straight ahead leaves 19 m, the least any move of 1 m can; at +-90 deg sqrt(20^2 + 1) m
+    np.testing.assert_allclose(o[0][[250, 500, 0]], [0.0, np.sqrt(401) - 19, np.sqrt(401) - 19], atol=1e-12)
+    assert o[0].min() >= 0
+    _, _, o, _ = _cycle(p, pose, ranges, np.array([0.5, 0.0]), 1.0, 1.0, 0.3, lrf, None)
+    np.testing.assert_allclose(o[0][[250, 500]], [0.5, np.sqrt(1.25)])  # goal within reach: the distance itself
+    with pytest.raises(ValueError, match="o1 must be one of"):
+        Planner(o1="progress")
+
+
+def test_excess_o1_keeps_heading_for_a_far_target():
+    """Eq. 14's distances differ by a few per cent 20 m from the target and the turn of O2 decides; the excess
+    does not fade with the distance (FAHP_safe's judgements, the target 60 degrees to the left, an open scan)."""
+    from fahp import model
+
+    ranges = np.full(LRF().beams, 2.0)
+    bearing = {}
+    for o1 in ("distance", "excess"):
+        p = Planner("fahp", rm=model.SAFE_RM, o1=o1)
+        for far in (3.0, 20.0):
+            ev = evaluate(p, np.zeros(3), ranges, (far * np.cos(np.pi / 3), far * np.sin(np.pi / 3)), Robot())
+            bearing[o1, far] = np.degrees(ev.angles[ev.choice])
+    assert abs(bearing["distance", 3.0] - 60) < 2 and abs(bearing["distance", 20.0]) < 1e-9  # drives straight on
+    assert abs(bearing["excess", 3.0] - 60) < 1 and abs(bearing["excess", 20.0] - 60) < 1
+
+
 def test_fahp_safe_weighs_the_move_clearance_and_keeps_the_margin(factory):
     from fahp import model
     from fahp.planners import registry
