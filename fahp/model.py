@@ -10,8 +10,8 @@ symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 :func:`fahp.decision.fuzzy.d_rule` fixes from the paper's own grid (notebook
 06); how a robot that knows only its scan moves (:func:`candidate_reach`,
 :data:`SENSE_FLOOR`, :data:`SENSE_BEAMS`, :data:`MAP_KINDS`; docs/knowledge.md); and what
-noise asks of it (:data:`GOAL_TOLERANCE`, :data:`MARGIN`, :data:`CLEARANCE_CAP`, :data:`SAFE_RM`;
-docs/noise.md).
+noise asks of it (:data:`GOAL_TOLERANCE`, :data:`MARGIN`, :data:`SAFE_DISTANCE`,
+:data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md).
 This module imports nothing of the package.
 """
 
@@ -23,7 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["ROTATION", "COST_RULE", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
-           "GOAL_TOLERANCE", "MARGIN", "CLEARANCE_CAP", "SAFE_RM",
+           "GOAL_TOLERANCE", "MARGIN", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
            "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS"]
 
 ROTATION = "turn"
@@ -113,9 +113,21 @@ def candidate_reach(radius: float, sensor_range: float, resolution: float) -> fl
 GOAL_TOLERANCE = 0.1
 
 #: [m] the clearance beyond its radius a planner may demand from what it senses (``Planner(margin=)``; 0
-#: for the paper's rows): a 3-sigma bound of where a sensed point really is at ``typical`` noise, range
-#: scatter, pose and heading at 1 m combined, plus the systematic range error, 0.144 m (docs/noise.md).
-MARGIN = 0.15
+#: for the paper's rows): a bound of how far a point of the scan a move is checked on can lie nearer
+#: the move than it reads at ``typical`` noise, three times the range scatter plus the systematic range
+#: error, 3 x 0.012 + 0.03 = 0.066 m. The pose estimate's error does not enter: the move is commanded
+#: in the frame the scan was read in and executed from the pose it was taken at, and every point a
+#: straight move can touch lies ahead of the robot, in that scan (docs/noise.md). Revised from 0.15 m
+#: (which added the pose and heading errors) after the study showed the narrow passages closed.
+MARGIN = 0.07
+
+#: How ``FAHP_safe`` reads O1 (:data:`fahp.planners.subgoal.O1_READINGS`): the distance to the target
+#: in excess of the least a move of the cycle's reach can leave. Eq. 6 compares costs by their ratios;
+#: 20 m from the target Eq. 14's distances differ by 16 % across the candidates while the turns of O2
+#: differ up to ninefold, so a robot weighing distance six times rotation still drives straight on, away from
+#: the target (docs/noise.md). The excess, like the turn, is 0 for the best candidate at any distance.
+#: Chosen after the study showed FAHP_safe wandering in the dense fields.
+SAFE_DISTANCE = "excess"
 
 #: [m] the move clearance beyond which O3 of ``FAHP_safe`` stops rewarding more room: the metrics' 0.5 m
 #: "near an obstacle" (docs/metrics.md); beyond it every candidate ties and distance decides.

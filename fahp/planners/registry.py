@@ -38,9 +38,10 @@ PLANNERS = {
     "ahp": Entry(Planner, {"method": "ahp"}, ("d",)),  # crisp AHP: no fuzzification factor
     "fahp": Entry(Planner, {"method": "fahp"}),
     "buckley": Entry(Planner, {"method": "buckley"}),
-    # FAHP made safe under noise (docs/noise.md): O3 the move's clearance, the model's margin, nearer candidates.
-    "fahp_safe": Entry(Planner, {"method": "fahp", "rm": model.SAFE_RM, "o3": "clearance", "margin": model.MARGIN,
-                                 "adaptive": True, "name": "FAHP_safe"}, ("preference",)),
+    # FAHP made safe under noise (docs/noise.md): O1 the excess distance, O3 the move's clearance, the model's
+    # margin, nearer candidates.
+    "fahp_safe": Entry(Planner, {"method": "fahp", "rm": model.SAFE_RM, "o1": model.SAFE_DISTANCE, "o3": "clearance",
+                                 "margin": model.MARGIN, "adaptive": True, "name": "FAHP_safe"}, ("preference",)),
     "apf": Entry(APF, {}),
     "apf-lrf": Entry(APF, {"field": "sensed"}),  # APF on what its LRF has seen: the comparison on equal terms
     "unicycle": Entry(Tracker, {}),

@@ -28,6 +28,20 @@ def test_the_study_has_its_declared_size():
     assert len(robustness.seeds_of("FAHP_safe", "typical")) * len(worlds) >= 1000
 
 
+def test_the_committed_study_holds_fahp_safes_claims():
+    """robustness.csv: at typical noise FAHP_safe collides in none of its >= 1000 runs, reaches within 5 points
+    of noiseless FAHP_dist on the same worlds, and its median closest approach is at least r + MARGIN."""
+    from fahp import model
+
+    runs = pd.read_csv(robustness.CSV)
+    safe = runs[(runs.planner == "FAHP_safe") & (runs.level == "typical")]
+    dist = runs[(runs.planner == "FAHP_dist") & (runs.level == "none")]
+    assert len(safe) >= 1000 and not safe.collision.any()
+    assert set(safe.world_index) == set(dist.world_index)
+    assert 100 * (dist.reached.mean() - safe.reached.mean()) <= 5.0
+    assert safe.min_clearance_m.median() >= 0.3 + model.MARGIN
+
+
 def test_noise_seeds_are_distinct_per_world_and_seed():
     seeds = {robustness.noise_seed(i, s) for i in range(200) for s in range(5)}
     assert len(seeds) == 1000

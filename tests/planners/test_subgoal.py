@@ -399,6 +399,7 @@ def test_fahp_safe_weighs_the_move_clearance_and_keeps_the_margin(factory):
 
     p = registry.build("fahp_safe")
     assert p.name == "FAHP_safe" and p.o3 == "clearance" and p.margin == model.MARGIN and p.adaptive
+    assert p.o1 == model.SAFE_DISTANCE == "excess"
     assert p.weights[2] > 0.4 and p.sm_max == model.CLEARANCE_CAP
     r, decisions, evs = trace(factory, p, max_steps=40)
     for d, ev in zip(decisions, evs):
