@@ -10,7 +10,7 @@ symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 :func:`fahp.decision.fuzzy.d_rule` fixes from the paper's own grid (notebook
 06); how a robot that knows only its scan moves (:func:`candidate_reach`,
 :data:`SENSE_FLOOR`, :data:`SENSE_BEAMS`, :data:`MAP_KINDS`; docs/knowledge.md); and what
-noise asks of it (:data:`GOAL_TOLERANCE`, :data:`MARGIN`, :data:`SAFE_DISTANCE`,
+noise asks of it (:data:`GOAL_TOLERANCE`, :data:`MARGIN`, :data:`STRETCH`, :data:`SAFE_DISTANCE`,
 :data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md).
 This module imports nothing of the package.
 """
@@ -23,7 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["ROTATION", "COST_RULE", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
-           "GOAL_TOLERANCE", "MARGIN", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
+           "GOAL_TOLERANCE", "MARGIN", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
            "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS"]
 
 ROTATION = "turn"
@@ -117,9 +117,16 @@ GOAL_TOLERANCE = 0.1
 #: the move than it reads at ``typical`` noise, three times the range scatter plus the systematic range
 #: error, 3 x 0.012 + 0.03 = 0.066 m. The pose estimate's error does not enter: the move is commanded
 #: in the frame the scan was read in and executed from the pose it was taken at, and every point a
-#: straight move can touch lies ahead of the robot, in that scan (docs/noise.md). Revised from 0.15 m
-#: (which added the pose and heading errors) after the study showed the narrow passages closed.
+#: straight move can touch lies ahead of the robot, within that scan's field of view. Along the move,
+#: :data:`STRETCH` and the move cut back to the reach cover the rest (docs/noise.md). Revised from
+#: 0.15 m (which added the pose and heading errors) after the study showed the narrow passages closed.
 MARGIN = 0.07
+
+#: [-] the relative length error of a move that a planner demanding a margin allows for: 3 sigma plus the
+#: bias of ``typical``'s length error, 3 x 0.01 + 0.015. Its candidates lie ``1 + STRETCH`` times nearer
+#: than :func:`candidate_reach`, so that a move stretched that much still ends with its body and margin
+#: inside what the scan facing it has seen free (docs/noise.md).
+STRETCH = 0.045
 
 #: How ``FAHP_safe`` reads O1 (:data:`fahp.planners.subgoal.O1_READINGS`): the distance to the target
 #: in excess of the least a move of the cycle's reach can leave. Eq. 6 compares costs by their ratios;

@@ -237,6 +237,8 @@ class Planner:
         if self.feasibility == "oracle":
             return tuple((R, R) for R in base)
         inner = model.candidate_reach(radius + self.margin, r_s, robot.sensor.resolution)
+        if self.margin > 0:  # a planner that allows for noise allows for its moves' length error too
+            inner /= 1.0 + model.STRETCH
         return tuple(dict.fromkeys((min(R, inner), min(R, inner) + r_s - inner) for R in base))
 
     def start(self, task: Task, target: Callable | None = None, record: list | None = None) -> _Run:
@@ -337,7 +339,8 @@ def paper_runs(world: World, methods=("ahp", "fahp"), max_steps: int = 400, **kw
 def planner_meta(p: Planner) -> dict:
     """The settings of a planner, for the result JSON."""
     return {"method": p.method, "weights": [round(float(w), 9) for w in p.weights],
-            "d": p.d, "rotation": p.rotation, "cost": p.cost, "equal": p.equal}
+            "d": p.d, "rotation": p.rotation, "cost": p.cost, "equal": p.equal, "o1": p.o1, "o3": p.o3,
+            "margin": p.margin, "adaptive": p.adaptive}
 
 
 def objectives(pose, goal, rel, sensor_range: float, rotation: str = model.ROTATION) -> tuple[np.ndarray, np.ndarray]:
@@ -558,6 +561,7 @@ class _Run:
         if self.pending is not None:  # turned to face it: move if the scan facing it shows the move clear
             nxt, safety = self.pending
             self.pending = None
+            nxt = self._within_reach(pose, nxt)
             if not self.memory.segment_blocked(pose, nxt, self.r0, self.kappa, hits):
                 return self._move(nxt, safety, steps=0)
             if self.record and safety is not None:  # the choice it refused is no decision of the run
@@ -589,6 +593,17 @@ class _Run:
             self.pending = (nxt, safety)
             return Move(np.array([[pose[0], pose[1], nxt[2]]]))  # turn in place; the disc sweeps nothing new
         return self._move(nxt, safety)
+
+    def _within_reach(self, pose, nxt) -> np.ndarray:
+        """``nxt``, moved back along the move to the candidates' reach when the pose estimate has changed since
+        it was chosen and left it farther: no move ends beyond what the scan facing it has seen free. Without
+        noise the estimate does not change and ``nxt`` is returned as it is."""
+        dx, dy = float(nxt[0] - pose[0]), float(nxt[1] - pose[1])
+        length = math.hypot(dx, dy)
+        if length <= self.reach * (1.0 + 1e-9):  # a move of the reach itself, up to round-off
+            return nxt
+        k = self.reach / length
+        return np.array([pose[0] + k * dx, pose[1] + k * dy, nxt[2]])
 
     def _move(self, nxt, safety, steps: int = 1) -> Move:
         looping = safety is not None and self.revisits.add(nxt) >= LOOP_REVISITS

@@ -32,6 +32,7 @@ def test_the_committed_study_holds_fahp_safes_claims():
     """robustness.csv: at typical noise FAHP_safe collides in none of its >= 1000 runs, reaches within 5 points
     of noiseless FAHP_dist on the same worlds, and its median closest approach is at least r + MARGIN."""
     from fahp import model
+    from fahp.sim.robot import Robot
 
     runs = pd.read_csv(robustness.CSV)
     safe = runs[(runs.planner == "FAHP_safe") & (runs.level == "typical")]
@@ -39,7 +40,7 @@ def test_the_committed_study_holds_fahp_safes_claims():
     assert len(safe) >= 1000 and not safe.collision.any()
     assert set(safe.world_index) == set(dist.world_index)
     assert 100 * (dist.reached.mean() - safe.reached.mean()) <= 5.0
-    assert safe.min_clearance_m.median() >= 0.3 + model.MARGIN
+    assert safe.min_clearance_m.median() >= Robot().radius + model.MARGIN
 
 
 def test_noise_seeds_are_distinct_per_world_and_seed():

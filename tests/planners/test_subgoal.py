@@ -296,7 +296,11 @@ def test_sensed_radii_keep_the_body_inside_what_was_scanned():
     np.testing.assert_allclose(radii, [(inner, 2.0), (1.0, 1.0 + 2.0 - inner), (0.6, 0.6 + 2.0 - inner)])
     assert Planner().radii(robot) == radii[:1]
     assert Planner(feasibility="oracle", adaptive=True).radii(robot) == ((2.0, 2.0), (1.0, 1.0), (0.6, 0.6))
-    assert Planner(margin=0.1).radii(robot)[0][0] == pytest.approx(inner - 0.1 * (1 + 1e-6))
+    # a margin moves the candidates in by itself, and by the length error a move may have (model.STRETCH)
+    reach = Planner(margin=0.1).radii(robot)[0][0]
+    assert reach == pytest.approx((inner - 0.1 * (1 + 1e-6)) / 1.045)
+    r0m, _ = fahp.model.sensed_clearance(0.4, robot.sensor.resolution)
+    assert reach * (1 + fahp.model.STRETCH) + r0m + 2.0 * kappa == pytest.approx(2.0)  # stretched, still inside
     with pytest.raises(ValueError, match="leaves no room"):
         Planner().radii(Robot(0.95, LRF(range=1.9)))
 
@@ -408,3 +412,27 @@ def test_fahp_safe_weighs_the_move_clearance_and_keeps_the_margin(factory):
     assert check_path(factory, r.path[:, :2], 0.3) >= 0.3 + model.MARGIN
     with pytest.raises(ValueError, match="o3 must be one of"):
         Planner(o3="gap")
+
+
+def test_a_move_never_ends_beyond_the_reach_of_the_estimate_it_starts_from():
+    """The sub-goal is chosen in the frame of one pose estimate and driven from the next: when the estimate
+    has fallen back along the move, the move ends at the candidates' reach, not at the chosen point."""
+    from fahp.planners import registry
+    from fahp.sim.loop import Percept, _task
+
+    w = world_from_dict({"name": "open", "description": "kind=test", "bounds": [0, 0, 20, 20], "obstacles": [],
+                         "start": [10, 5, 0.0], "goal": [10, 18]})
+    p = registry.build("fahp_safe")
+    for shift, end_y in ((-0.2, None), (0.2, "chosen")):
+        mind = p.start(_task(w, p, np.array(w.start), np.array(w.goal)))
+        pose = np.array(w.start)
+        turn = mind.decide(Percept(0, pose, scan(w, pose, w.robot.sensor), 100))
+        np.testing.assert_allclose(turn.poses[0], [10.0, 5.0, np.pi / 2])  # turns to face the target first
+        chosen = mind.pending[0].copy()
+        assert chosen[1] - 5.0 == pytest.approx(mind.reach)
+        seen = turn.poses[0] + np.array([0.0, shift, 0.0])
+        move = mind.decide(Percept(1, seen, scan(w, seen, w.robot.sensor), 99)).poses[0]
+        if end_y == "chosen":  # a shorter move: the chosen point itself
+            np.testing.assert_array_equal(move, chosen)
+        else:
+            np.testing.assert_allclose(move, [10.0, 4.8 + mind.reach, np.pi / 2], atol=1e-12)
