@@ -124,8 +124,8 @@ MARGIN = 0.07
 
 #: [-] the relative length error of a move that a planner demanding a margin allows for: 3 sigma plus the
 #: bias of ``typical``'s length error, 3 x 0.01 + 0.015. Its candidates lie ``1 + STRETCH`` times nearer
-#: than :func:`candidate_reach`, so that a move stretched that much still ends with its body and margin
-#: inside what the scan facing it has seen free (docs/noise.md).
+#: than :func:`candidate_reach`, so that a move stretched that much still ends with its body inside
+#: what the scan facing it has seen reliably (docs/noise.md).
 STRETCH = 0.045
 
 #: How ``FAHP_safe`` reads O1 (:data:`fahp.planners.subgoal.O1_READINGS`): the distance to the target

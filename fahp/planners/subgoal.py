@@ -218,9 +218,12 @@ class Planner:
         """``(reach, free_at)`` [m] of each candidate search: the candidates' distance and the reading a beam
         must have to be free for them, in the order the adaptive search tries them.
 
-        Sensed: ``reach = min(R, candidate_reach)`` and ``free_at = reach + r`` for each ``R`` of
-        :func:`candidate_radii` (only the first without ``adaptive``): (1.7, 2.0), (1.0, 1.3), (0.6, 0.9)
-        for the paper's robot. Oracle: ``reach = free_at = R``.
+        Sensed: ``reach = min(R, c / s)`` and ``free_at = s reach + r_s - c`` for each ``R`` of
+        :func:`candidate_radii` (only the first without ``adaptive``), ``c`` the
+        :func:`fahp.model.candidate_reach` of the body and margin and ``s`` 1, or ``1 +``
+        :data:`fahp.model.STRETCH` for a planner with a margin: a move stretched by ``s`` still ends
+        ``r_s - c`` short of where its beam reads free. (1.674, 2.0), (1.0, 1.326), (0.6, 0.926) for the
+        paper's robot. Oracle: ``reach = free_at = R``.
 
         Raises
         ------
@@ -237,9 +240,10 @@ class Planner:
         if self.feasibility == "oracle":
             return tuple((R, R) for R in base)
         inner = model.candidate_reach(radius + self.margin, r_s, robot.sensor.resolution)
-        if self.margin > 0:  # a planner that allows for noise allows for its moves' length error too
-            inner /= 1.0 + model.STRETCH
-        return tuple(dict.fromkeys((min(R, inner), min(R, inner) + r_s - inner) for R in base))
+        # a planner that allows for noise allows for its moves' length error too
+        stretch = 1.0 + model.STRETCH if self.margin > 0 else 1.0
+        far = inner / stretch
+        return tuple(dict.fromkeys((min(R, far), min(R, far) * stretch + r_s - inner) for R in base))
 
     def start(self, task: Task, target: Callable | None = None, record: list | None = None) -> _Run:
         """A run on ``task`` (:func:`fahp.sim.loop.run`); ``target(pose, ranges)`` moves the point the
@@ -595,9 +599,9 @@ class _Run:
         return self._move(nxt, safety)
 
     def _within_reach(self, pose, nxt) -> np.ndarray:
-        """``nxt``, moved back along the move to the candidates' reach when the pose estimate has changed since
-        it was chosen and left it farther: no move ends beyond what the scan facing it has seen free. Without
-        noise the estimate does not change and ``nxt`` is returned as it is."""
+        """``nxt``, moved back along the move to the candidates' reach when the pose estimate has changed
+        since it was chosen and left it farther: no commanded move ends beyond what the scan facing it
+        has seen. Without noise the estimate does not change and ``nxt`` is returned as it is."""
         dx, dy = float(nxt[0] - pose[0]), float(nxt[1] - pose[1])
         length = math.hypot(dx, dy)
         if length <= self.reach * (1.0 + 1e-9):  # a move of the reach itself, up to round-off

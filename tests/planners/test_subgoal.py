@@ -301,6 +301,9 @@ def test_sensed_radii_keep_the_body_inside_what_was_scanned():
     assert reach == pytest.approx((inner - 0.1 * (1 + 1e-6)) / 1.045)
     r0m, _ = fahp.model.sensed_clearance(0.4, robot.sensor.resolution)
     assert reach * (1 + fahp.model.STRETCH) + r0m + 2.0 * kappa == pytest.approx(2.0)  # stretched, still inside
+    inner_m = 2.0 - (r0m + 2.0 * kappa)
+    np.testing.assert_allclose(Planner(margin=0.1, adaptive=True).radii(robot),
+                               [(reach, 2.0), (1.0, 1.045 + 2.0 - inner_m), (0.6, 0.6 * 1.045 + 2.0 - inner_m)])
     with pytest.raises(ValueError, match="leaves no room"):
         Planner().radii(Robot(0.95, LRF(range=1.9)))
 
