@@ -131,8 +131,8 @@ STRETCH = 0.045
 #: How ``FAHP_safe`` reads O1 (:data:`fahp.planners.subgoal.O1_READINGS`): the distance to the target
 #: in excess of the least a move of the cycle's reach can leave. Eq. 6 compares costs by their ratios;
 #: 20 m from the target Eq. 14's distances differ by 16 % across the candidates while the turns of O2
-#: differ up to ninefold, so a robot weighing distance six times rotation still drives straight on, away from
-#: the target (docs/noise.md). The excess, like the turn, is 0 for the best candidate at any distance.
+#: differ up to ninefold, so a robot weighing distance six times rotation still drives straight on
+#: (docs/noise.md). The excess, like the turn, is 0 for the best candidate at any distance.
 #: Chosen after the study showed FAHP_safe wandering in the dense fields.
 SAFE_DISTANCE = "excess"
 

@@ -347,8 +347,9 @@ def planner_meta(p: Planner) -> dict:
             "margin": p.margin, "adaptive": p.adaptive}
 
 
-def objectives(pose, goal, rel, sensor_range: float, rotation: str = model.ROTATION) -> tuple[np.ndarray, np.ndarray]:
-    """Objectives O1 (Eq. 14) and O2 (Eq. 16, two readings) of candidates on the sensing boundary.
+def objectives(pose, goal, rel, sensor_range: float, rotation: str = model.ROTATION,
+               o1_reading: str = "distance") -> tuple[np.ndarray, np.ndarray]:
+    """Objectives O1 (Eq. 14, or its excess) and O2 (Eq. 16, two readings) of candidates on the sensing boundary.
 
     Parameters
     ----------
@@ -361,11 +362,14 @@ def objectives(pose, goal, rel, sensor_range: float, rotation: str = model.ROTAT
     sensor_range : float
         ``r_s`` [m]: the candidates lie at this distance (Eqs. 12–13).
     rotation : {"turn", "printed"}
+    o1_reading : {"distance", "excess"}
+        :data:`O1_READINGS`: the distance itself, or less the least any candidate can have,
+        ``max(D - r_s, 0)``.
 
     Returns
     -------
     o1, o2 : ndarray (k,)
-        Distance from each candidate to the target [m] and rotation [rad],
+        Distance from each candidate to the target (or its excess) [m] and rotation [rad],
         both costs, ``>= 0``.
 
     Notes
@@ -380,6 +384,8 @@ def objectives(pose, goal, rel, sensor_range: float, rotation: str = model.ROTAT
     dist = math.hypot(dx, dy)
     off = rel - (math.atan2(dy, dx) - th)
     o1 = np.sqrt(np.maximum((dist * dist + sensor_range * sensor_range) - (2.0 * dist * sensor_range) * np.cos(off), 0.0))
+    if o1_reading == "excess":  # the least |t - p_n| on the circle of radius r_s is max(D - r_s, 0)
+        o1 = np.maximum(o1 - max(dist - sensor_range, 0.0), 0.0)
     if rotation == "turn":
         return o1, np.abs(rel)
     p = th + rel
@@ -412,10 +418,7 @@ def _cycle(planner: Planner, pose, ranges, goal, reach: float, free_at: float, r
     if alt.size == 0:
         return free, alt, None, None
     o = np.empty((3, alt.size))
-    o[0], o[1] = objectives(pose, goal, lrf.relative_angles[alt], reach, planner.rotation)
-    if planner.o1 == "excess":  # the least |t - p_n| on the circle of radius reach is max(D - reach, 0)
-        least = max(math.hypot(float(goal[0]) - float(pose[0]), float(goal[1]) - float(pose[1])) - reach, 0.0)
-        o[0] = np.maximum(o[0] - least, 0.0)
+    o[0], o[1] = objectives(pose, goal, lrf.relative_angles[alt], reach, planner.rotation, planner.o1)
     o[2] = safety_margin(free, lrf.resolution, reach, radius, planner.safety, beams=alt) if o3 is None else o3[alt]
     eps = model.cost_epsilon(radius, reach) if planner.cost == "epsilon" else (0.0, 0.0, 0.0)
     if pairwise:  # the explicit gamma x gamma matrices of Eqs. 6-8, for reference and benchmarks
