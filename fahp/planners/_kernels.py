@@ -582,6 +582,44 @@ def route_project(points, edges, s, x, y, s_min, s_max):
     return best_s
 
 
+@inline
+def _root(parent, a):
+    """The root of ``a``'s set, halving the path on the way."""
+    while parent[a] != a:
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
+@jit
+def union(parent, pairs):
+    """Join the sets of every pair's two nodes (``pairs`` (E, 2)) in the union-find ``parent``; the root of a
+    set is always its smallest node."""
+    for e in range(pairs.shape[0]):
+        a = _root(parent, pairs[e, 0])
+        b = _root(parent, pairs[e, 1])
+        if a < b:
+            parent[b] = a
+        elif b < a:
+            parent[a] = b
+
+
+@jit
+def labels(parent, label):
+    """Number the sets of the union-find ``parent`` (built by :func:`union`) into ``label``; returns their
+    number. Sets are numbered in the order of their smallest nodes, as :func:`components_reference`
+    (scipy's ``connected_components``) numbers the components of the graph of the pairs."""
+    count = 0
+    for i in range(parent.shape[0]):
+        r = _root(parent, i)
+        if r == i:
+            label[i] = count
+            count += 1
+        else:
+            label[i] = label[r]
+    return count
+
+
 @jit
 def beam_ends(x, y, c, s, ux, uy, ranges, limit, out):
     """:func:`hit_points`' ends into ``out``, in beam order; returns their number. numpy's
@@ -703,6 +741,16 @@ def route_project_reference(points, edges, s, xy, s_min=0.0, s_max=np.inf) -> fl
         frac = np.where(length[ok] > 0, (foot - s[:-1][ok]) / length[ok], 0.0)
     pts = points[:-1][ok] + frac[:, None] * edges[ok]
     return float(foot[int(np.argmin(np.hypot(*(pts - xy).T)))])
+
+
+def components_reference(n: int, pairs: np.ndarray) -> tuple[int, np.ndarray]:
+    """:func:`union` of ``n`` single nodes then :func:`labels`, by scipy: ``connected_components`` of the undirected graph of ``pairs``."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)
 
 
 def capsules_blocked_reference(px, py, c, s, rho, r0, kappa, points) -> np.ndarray:

@@ -20,8 +20,6 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import ConvexHull, cKDTree
 
 from .. import validate
@@ -37,7 +35,7 @@ from .shortest import shortest_path
 from .subgoal import Planner
 
 __all__ = ["LOOKAHEAD", "ROUTE_MARGIN", "MAP_MATCH", "SEEN_CELL", "ROUTE_PERIOD", "plan_route", "Route", "unexplained",
-           "point_obstacles", "RouteFollower", "RoutePlanner", "route_planner"]
+           "point_obstacles", "SeenClusters", "RouteFollower", "RoutePlanner", "route_planner"]
 
 #: Look-ahead of the carrot, in sensing ranges beyond the robot's projection on the route.
 LOOKAHEAD = 1.0
@@ -171,21 +169,64 @@ def point_obstacles(points, link: float) -> tuple:
     Points closer than ``link`` [m] (the robot's diameter: the body cannot pass between them) form a
     cluster; its obstacle is the convex hull of its points, each standing for a square of side
     2 x 1 cm, so a single point or a straight run still has an area. The hull fills a cluster's
-    concavities: it may close a pocket the robot could have entered, never open a gap.
+    concavities: it may close a pocket the robot could have entered, never open a gap. Clusters
+    come in the order of their first points (:class:`SeenClusters` keeps them for a growing set).
     """
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    if not len(pts):
-        return ()
-    pairs = cKDTree(pts).query_pairs(link, output_type="ndarray")
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(pts), len(pts)))
-    n, label = connected_components(graph, directed=False)
-    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * _POINT_HALF
-    out = []
-    for k in range(n):
-        cloud = (pts[label == k][:, None, :] + corners[None]).reshape(-1, 2)
-        hull = cloud[ConvexHull(cloud).vertices]
-        out.append(Polygon(tuple(map(tuple, hull.tolist())), kind="seen"))
-    return tuple(out)
+    return SeenClusters(link).obstacles(points)
+
+
+class SeenClusters:
+    """:func:`point_obstacles` of a set of points that only grows, kept from one call to the next.
+
+    A route follower's seen points are only ever appended, so a cluster only grows or merges: the
+    union-find of the points seen so far is extended by the links of the new points alone, and a
+    cluster's hull is made again only when its points changed (a cluster is known by its first point
+    and its size). The obstacles are those :func:`point_obstacles` gives for the whole set.
+
+    Parameters
+    ----------
+    link : float
+        [m] points this close belong to one cluster.
+    """
+
+    def __init__(self, link: float):
+        self.link = validate.positive(link, "link")
+        self.parent = np.zeros(0, dtype=np.int64)  # union-find of the points linked so far
+        self.points = np.zeros((0, 2))
+        self._hulls = {}  # (first point, size) -> Polygon
+
+    def obstacles(self, points) -> tuple:
+        """One convex polygon per cluster of ``points`` (M, 2), which must begin with every point given before."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        old = len(self.parent)
+        if len(pts) < old or not np.array_equal(pts[:old], self.points):
+            raise ValueError("SeenClusters takes a growing set: the points given before must come first, unchanged")
+        if not len(pts):
+            return ()
+        if len(pts) > old:
+            fresh = pts[old:]
+            links = cKDTree(fresh).sparse_distance_matrix(cKDTree(pts), self.link, output_type="ndarray")
+            pairs = np.column_stack([links["i"] + old, links["j"]]).astype(np.int64)
+            self.parent = np.concatenate([self.parent, np.arange(old, len(pts), dtype=np.int64)])
+            _kernels.union(self.parent, pairs)
+            self.points = pts.copy()
+        label = np.empty(len(pts), dtype=np.int64)
+        n = _kernels.labels(self.parent, label)
+        members = np.argsort(label, kind="stable")  # each cluster's points in their order in ``pts``
+        ends = np.cumsum(np.bincount(label, minlength=n))
+        corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * _POINT_HALF
+        hulls = {}
+        for k in range(n):
+            index = members[ends[k - 1] if k else 0:ends[k]]
+            key = (int(index[0]), len(index))
+            hull = self._hulls.get(key)
+            if hull is None:
+                cloud = (pts[index][:, None, :] + corners[None]).reshape(-1, 2)
+                vertices = cloud[ConvexHull(cloud).vertices]
+                hull = Polygon(tuple(map(tuple, vertices.tolist())), kind="seen")
+            hulls[key] = hull
+        self._hulls = hulls
+        return tuple(hulls.values())
 
 
 class RouteFollower:
@@ -218,6 +259,7 @@ class RouteFollower:
         self.cells = np.zeros(0, dtype=np.int64)  # sorted keys of the cells holding a seen point
         self.seen = np.zeros((0, 2))
         self.planned = 0  # seen points when the route was last planned
+        self.clusters = SeenClusters(2 * self.robot.radius)
         self.replans = 0
         self.s = 0.0
         path = plan_route(self.map, self.robot.radius)
@@ -232,7 +274,7 @@ class RouteFollower:
         self.s = self.route.project(pose[:2], self.s, self.s + 2 * r_s)
         carrot = self.route.carrot(self.s, self.lookahead)
         if look and len(self.seen) > self.planned and self._blocked(pose, carrot):
-            path = plan_route(self.map, self.robot.radius, pose[:2], point_obstacles(self.seen, 2 * self.robot.radius))
+            path = plan_route(self.map, self.robot.radius, pose[:2], self.clusters.obstacles(self.seen))
             self.planned = len(self.seen)
             self.replans += 1
             if path is not None:  # else keep following the old route

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
 from fahp.experiments.factory import load_factory
 from fahp.experiments.generate import generate_world
@@ -17,6 +20,7 @@ from fahp.planners.route import (
     Route,
     RouteFollower,
     RoutePlanner,
+    SeenClusters,
     plan_route,
     point_obstacles,
     unexplained,
@@ -158,6 +162,64 @@ def test_seen_points_become_hulls_per_cluster():
     assert line[0].contains(np.array([[0.25, 0.0], [0.75, 0.005]])).all()
     assert not line[0].contains(np.array([[2.0, 0.0]]))[0]
     assert point_obstacles(np.zeros((0, 2)), 0.6) == ()
+
+
+def test_clusters_are_numbered_by_their_first_point_as_scipy_numbers_components():
+    # 0-3 and 1-2 joined, 4 alone: two components, the second starting at node 1; 4 the third.
+    parent = np.arange(5, dtype=np.int64)
+    K.union(parent, np.array([[3, 0], [2, 1]], dtype=np.int64))
+    label = np.empty(5, dtype=np.int64)
+    assert K.labels(parent, label) == 3
+    assert label.tolist() == [0, 1, 1, 0, 2]
+    n, want = K.components_reference(5, np.array([[3, 0], [2, 1]]))
+    assert n == 3 and want.tolist() == label.tolist()
+
+
+@given(st.integers(1, 40).flatmap(lambda n: st.tuples(
+    st.just(n), arrays(np.int64, st.tuples(st.integers(0, 60), st.just(2)), elements=st.integers(0, n - 1)))))
+def test_union_find_labels_equal_scipy_connected_components(case):
+    n, pairs = case
+    parent = np.arange(n, dtype=np.int64)
+    K.union(parent, pairs)
+    label = np.empty(n, dtype=np.int64)
+    count = K.labels(parent, label)
+    want_count, want = K.components_reference(n, pairs)
+    assert count == want_count and label.tolist() == want.tolist()
+    assert all(parent[i] <= i for i in range(n))  # a root is its set's smallest node
+
+
+@given(arrays(float, st.tuples(st.integers(1, 60), st.just(2)), elements=st.floats(0, 4, allow_nan=False)),
+       st.lists(st.integers(0, 60), max_size=4))
+def test_seen_clusters_grown_in_steps_give_the_obstacles_of_the_whole_set(pts, cuts):
+    grown = SeenClusters(0.6)
+    for m in sorted(set(min(c, len(pts)) for c in cuts)) + [len(pts)]:
+        assert grown.obstacles(pts[:m]) == point_obstacles(pts[:m], 0.6) == _hulls_reference(pts[:m], 0.6)
+
+
+def _hulls_reference(pts, link):
+    """point_obstacles by scipy alone: every pair within ``link``, connected_components, a hull each."""
+    from scipy.spatial import ConvexHull, cKDTree
+
+    from fahp.sim.shapes import Polygon
+
+    n, label = K.components_reference(len(pts), cKDTree(pts).query_pairs(link, output_type="ndarray"))
+    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * 0.01
+    out = []
+    for k in range(n):
+        cloud = (pts[label == k][:, None, :] + corners[None]).reshape(-1, 2)
+        out.append(Polygon(tuple(map(tuple, cloud[ConvexHull(cloud).vertices].tolist())), kind="seen"))
+    return tuple(out)
+
+
+def test_seen_clusters_refuse_a_set_that_did_not_grow():
+    grown = SeenClusters(0.6)
+    grown.obstacles([[0.0, 0.0], [1.0, 0.0]])
+    with pytest.raises(ValueError, match="growing set"):
+        grown.obstacles([[0.0, 0.0]])
+    with pytest.raises(ValueError, match="growing set"):
+        grown.obstacles([[0.0, 0.1], [1.0, 0.0], [2.0, 0.0]])
+    with pytest.raises(ValueError, match="link"):
+        SeenClusters(0.0)
 
 
 # ---------------------------------------------------------------------------
