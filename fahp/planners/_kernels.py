@@ -635,6 +635,74 @@ def beam_ends(x, y, c, s, ux, uy, ranges, limit, out):
     return n
 
 
+# --- the shortest path (fahp.planners.shortest) --------------------------------------------
+
+
+@inline
+def on_wedge(nx, ny, full, cos_lo, sin_lo, sin_hi, cos_hi):
+    """:func:`fahp.planners.shortest._on_wedge` of one direction: ``full`` or both sines >= -1e-9, the sines
+    formed as there (``cos(lo) n_y - sin(lo) n_x`` and ``n_x sin(hi) - n_y cos(hi)``)."""
+    return full or (cos_lo * ny - sin_lo * nx >= -1e-9 and nx * sin_hi - ny * cos_hi >= -1e-9)
+
+
+@jit
+def bitangents(centres, rho, full, cos_lo, sin_lo, sin_hi, cos_hi, ii, jj, pts, nrm):
+    """:func:`fahp.planners.shortest._bitangents_reference`, pair by pair: into ``ii``, ``jj`` (the circles),
+    ``pts`` (T, 4: both tangent points) and ``nrm`` (T, 4: both directions); returns T.
+
+    Blocks in the reference's order (outer tangents, then inner; the ``+`` root, then the ``-``), each
+    over the pairs i < j in ``numpy.triu_indices`` order; every number formed by the reference's
+    operations in its order: ``d = c_j - c_i``, ``D = hypot(d)``, ``u = d / D``, ``v = (-u_y, u_x)``,
+    ``a = (rho_i -/+ rho_j) / D``, ``b = sqrt(max(1 - a a, 0))``, ``n = a u + (sigma b) v``. The wedge's
+    cosines and sines are the reference's, taken once per circle by numpy and handed in.
+    """
+    K = centres.shape[0]
+    t = 0
+    for block in range(4):
+        s = 1.0 if block < 2 else -1.0
+        sigma = 1.0 if block % 2 == 0 else -1.0
+        for i in range(K):
+            for j in range(i + 1, K):
+                dx = centres[j, 0] - centres[i, 0]
+                dy = centres[j, 1] - centres[i, 1]
+                D = math.hypot(dx, dy)
+                if not D > 1e-12:
+                    continue
+                point_i = rho[i] == 0
+                point_j = rho[j] == 0
+                if s < 0 and (point_i or point_j):  # with a point end the inner tangents repeat the outer ones
+                    continue
+                if sigma < 0 and point_i and point_j:  # two points: one segment, not two
+                    continue
+                a = (rho[i] - s * rho[j]) / D
+                if not abs(a) <= 1.0:
+                    continue
+                q = 1.0 - a * a
+                b = math.sqrt(q if q > 0.0 else 0.0)
+                ux = dx / D
+                uy = dy / D
+                sb = sigma * b
+                nx = a * ux + sb * -uy
+                ny = a * uy + sb * ux
+                mx = s * nx
+                my = s * ny
+                if not (on_wedge(nx, ny, full[i], cos_lo[i], sin_lo[i], sin_hi[i], cos_hi[i])
+                        and on_wedge(mx, my, full[j], cos_lo[j], sin_lo[j], sin_hi[j], cos_hi[j])):
+                    continue
+                ii[t] = i
+                jj[t] = j
+                pts[t, 0] = centres[i, 0] + rho[i] * nx
+                pts[t, 1] = centres[i, 1] + rho[i] * ny
+                pts[t, 2] = centres[j, 0] + rho[j] * mx
+                pts[t, 3] = centres[j, 1] + rho[j] * my
+                nrm[t, 0] = nx
+                nrm[t, 1] = ny
+                nrm[t, 2] = mx
+                nrm[t, 3] = my
+                t += 1
+    return t
+
+
 # --- numpy references of the DWA's kernels -----------------------------------------
 
 

@@ -31,6 +31,7 @@ from ..sim.clearance import obstacle_index, segments_clearance
 from ..sim.geometry import segments_blocked
 from ..sim.judge import check_path
 from ..sim.shapes import World
+from . import _kernels
 
 __all__ = ["ShortestPath", "shortest_path", "remember", "ARC_STEP", "ARC_EXCESS"]
 
@@ -201,7 +202,23 @@ def _on_wedge(n: np.ndarray, lo: np.ndarray, span: np.ndarray) -> np.ndarray:
 
 
 def _bitangents(centres, rho, lo, span):
+    """:func:`_bitangents_reference` by the compiled :func:`fahp.planners._kernels.bitangents`: the same
+    arrays, bit for bit, without the (pairs x 4) temporaries."""
+    K = len(centres)
+    cap = 2 * K * (K - 1)  # four tangents per pair at most
+    hi = lo + span
+    ii, jj = np.empty(cap, dtype=np.int64), np.empty(cap, dtype=np.int64)
+    pts, nrm = np.empty((cap, 4)), np.empty((cap, 4))
+    t = _kernels.bitangents(np.ascontiguousarray(centres, dtype=float), np.ascontiguousarray(rho, dtype=float),
+                            span >= _TWO_PI, np.cos(lo), np.sin(lo), np.sin(hi), np.cos(hi), ii, jj, pts, nrm)
+    return ii[:t], jj[:t], pts[:t, :2], pts[:t, 2:], nrm[:t, :2], nrm[:t, 2:]
+
+
+def _bitangents_reference(centres, rho, lo, span):
     """All bitangents between pairs of circles whose tangent points lie on the wedges.
+
+    The numpy reference of :func:`_bitangents` (which gives the same arrays, bit for bit, from
+    :func:`fahp.planners._kernels.bitangents`).
 
     Returns
     -------

@@ -267,6 +267,43 @@ def rect_or_circle(rect_limits, rect_owner, circles, circle_owner, x, y):
 
 
 @jit
+def obstacle_owner(px, py, rect_rows, rect_owner, circles, circle_owner, edges, starts, poly_owner, out):
+    """:func:`obstacle_index_reference` point by point: the lowest-numbered obstacle containing each point
+    (``px``, ``py``) into ``out``, -1 if none. A rect row ``[x0, y0, x1, y1]`` contains it iff
+    ``x0 <= x <= x1`` and ``y0 <= y <= y1``; a circle iff ``(x - cx)^2 + (y - cy)^2 <= r^2``; a polygon
+    iff an odd number of its edges cross the ray towards +x (:func:`fahp.sim.geometry.crossing_parity`:
+    ``y0 <= y`` differs from ``y1 <= y`` and ``x < x0 + (y - y0)(x1 - x0) / (y1 - y0)``)."""
+    n_poly = starts.shape[0]
+    for k in range(px.shape[0]):
+        x, y = px[k], py[k]
+        best = -1
+        for i in range(rect_rows.shape[0]):
+            o = rect_owner[i]
+            if (best < 0 or o < best) and rect_rows[i, 0] <= x and x <= rect_rows[i, 2] and rect_rows[i, 1] <= y \
+                    and y <= rect_rows[i, 3]:
+                best = o
+        for i in range(circles.shape[0]):
+            o = circle_owner[i]
+            if best < 0 or o < best:
+                dx, dy = x - circles[i, 0], y - circles[i, 1]
+                if dx * dx + dy * dy <= circles[i, 2] * circles[i, 2]:
+                    best = o
+        for g in range(n_poly):
+            o = poly_owner[g]
+            if not (best < 0 or o < best):
+                continue
+            stop = starts[g + 1] if g + 1 < n_poly else edges.shape[0]
+            odd = False
+            for e in range(starts[g], stop):
+                x0, y0, x1, y1 = edges[e, 0, 0], edges[e, 0, 1], edges[e, 1, 0], edges[e, 1, 1]
+                if (y0 <= y) != (y1 <= y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+                    odd = not odd
+            if odd:
+                best = o
+        out[k] = best
+
+
+@jit
 def fan_pairs(px, py, Q, ax, ay, ex, ey, ee_e, f_min, cx, cy, cr, cap, out):
     """``out[i]``: distance of the segment (px, py) -> Q[i] to the edges and circles given, as
     :func:`fahp.sim.clearance.segments_clearance` computes it (values above ``cap`` may be inf).
@@ -366,6 +403,24 @@ def circle_hits_reference(ux, uy, fx, fy, r, dist_c, t_floor):
     t1 = np.divide(cc, sq - b, out=-b - sq, where=b < 0)
     ok &= t1 >= t_floor
     return np.maximum(np.where(ok, t1, np.inf).min(axis=0), 0.0)
+
+
+def obstacle_index_reference(p, rect_rows, rect_owner, circles, circle_owner, edges, starts, poly_owner, n_obs):
+    """:func:`obstacle_owner` in numpy: the (points x obstacles) containment matrix, then the first True."""
+    from .geometry import crossing_parity
+
+    inside = np.zeros((len(p), n_obs), dtype=bool)
+    px, py = p[:, 0:1], p[:, 1:2]
+    r = rect_rows
+    if len(r):
+        inside[:, rect_owner] = (px >= r[:, 0]) & (px <= r[:, 2]) & (py >= r[:, 1]) & (py <= r[:, 3])
+    c = circles
+    if len(c):
+        inside[:, circle_owner] = (px - c[:, 0]) ** 2 + (py - c[:, 1]) ** 2 <= c[:, 2] ** 2
+    if len(edges):
+        crossings = np.add.reduceat(crossing_parity(p, edges).astype(np.int64), starts, axis=1)
+        inside[:, poly_owner] = crossings % 2 == 1
+    return np.where(inside.any(axis=1), np.argmax(inside, axis=1), -1)
 
 
 def points_nearest_reference(P, A, E, C):

@@ -81,22 +81,16 @@ def obstacle_index(world: World, points) -> np.ndarray:
 
 
 def _obstacle_index(world: World, p: np.ndarray) -> np.ndarray:
-    """Unblocked body of :func:`obstacle_index`."""
-    if not world.obstacles:
-        return np.full(len(p), -1, dtype=int)
-    inside = np.zeros((len(p), len(world.obstacles)), dtype=bool)
-    px, py = p[:, 0:1], p[:, 1:2]
-    r = world.rect_rows
-    if len(r):
-        inside[:, world.rect_owner] = (px >= r[:, 0]) & (px <= r[:, 2]) & (py >= r[:, 1]) & (py <= r[:, 3])
-    c = world.circles
-    if len(c):
-        inside[:, world.circle_owner] = (px - c[:, 0]) ** 2 + (py - c[:, 1]) ** 2 <= c[:, 2] ** 2
+    """Unblocked body of :func:`obstacle_index`: the compiled :func:`fahp.sim._kernels.obstacle_owner`
+    (bit for bit :func:`fahp.sim._kernels.obstacle_index_reference`, the containment matrix)."""
+    out = np.full(len(p), -1, dtype=int)
+    if not world.obstacles or not len(p):
+        return out
     edges, starts, owner = world.polygon_table
-    if len(edges):
-        crossings = np.add.reduceat(crossing_parity(p, edges).astype(np.int64), starts, axis=1)
-        inside[:, owner] = crossings % 2 == 1
-    return np.where(inside.any(axis=1), np.argmax(inside, axis=1), -1)
+    _kernels.obstacle_owner(np.ascontiguousarray(p[:, 0], dtype=float), np.ascontiguousarray(p[:, 1], dtype=float),
+                            world.rect_rows, world.rect_owner, world.circles, world.circle_owner, edges, starts,
+                            owner, out)
+    return out
 
 
 def point_obstacle(world: World, x: float, y: float) -> int:

@@ -796,6 +796,29 @@ def test_nearest_surface_is_the_numpy_formulation_bit_for_bit():
         assert np.array_equal(got[0], want_d) and np.array_equal(got[1], w.surface_owner[want_k])
 
 
+def test_obstacle_index_is_the_containment_matrix_bit_for_bit():
+    from fahp.sim._kernels import obstacle_index_reference
+    from fahp.sim.clearance import obstacle_index
+
+    overlapping = World("overlap", (0, 0, 6, 6), (
+        Polygon(((1, 1), (4, 1), (4, 4), (2.5, 2.0), (1, 4))), Rect(2, 2, 2, 2), Circle(3, 3, 1.0),
+        Polygon(((0.5, 0.5), (1.5, 0.5), (1.5, 1.5))), Rect(3, 3, 1, 1)), (5.5, 0.5, 0), (5.5, 5.5))
+    rng = np.random.default_rng(13)
+    for w in (*_oracle_worlds(), overlapping):
+        x0, y0, x1, y1 = w.bounds
+        p = np.column_stack([rng.uniform(x0 - 1, x1 + 1, 4000), rng.uniform(y0 - 1, y1 + 1, 4000)])
+        p[:300] = w.segments[rng.integers(w.edge_count, size=300), 0]  # on corners
+        t = rng.uniform(0, 1, (300, 1))  # on edges
+        seg = w.segments[rng.integers(w.edge_count, size=300)]
+        p[300:600] = seg[:, 0] + t * (seg[:, 1] - seg[:, 0])
+        edges, starts, owner = w.polygon_table
+        want = obstacle_index_reference(p, w.rect_rows, w.rect_owner, w.circles, w.circle_owner, edges, starts, owner,
+                                        len(w.obstacles)) if w.obstacles else np.full(len(p), -1)
+        got = obstacle_index(w, p)
+        assert np.array_equal(got, want)
+    assert (obstacle_index(overlapping, [[3.0, 3.0], [3.5, 3.5], [1.2, 0.7], [2.5, 2.5], [5, 5]]) == [1, 1, 3, 1, -1]).all()
+
+
 def test_segments_nearest_is_the_numpy_formulation_bit_for_bit():
     from fahp.sim._kernels import segments_nearest_reference
     from fahp.sim.geometry import segments_nearest
