@@ -28,7 +28,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .. import validate
 from ..sim.clearance import obstacle_index, segments_clearance
-from ..sim.geometry import segments_blocked
+from ..sim.geometry import box_grid, segments_blocked, segments_blocked_grid
 from ..sim.judge import check_path
 from ..sim.shapes import World
 from . import _kernels
@@ -119,6 +119,16 @@ class _Checker:
         self.edge_count = np.bincount(owner, minlength=n_obs) if len(owner) else np.zeros(n_obs, dtype=int)
         self.edge_start = np.cumsum(self.edge_count) - self.edge_count
         self.circles = np.asarray(world.circles)
+        self.lo, self.hi = self.centre - self.half, self.centre + self.half
+        # The boxes filed on a grid of about 4 cells per obstacle (at most 256 a side), so that a segment
+        # asks only the obstacles in the cells it crosses (segments_blocked_grid).
+        if n_obs:
+            origin, extent = self.lo.min(axis=0), self.hi.max(axis=0) - self.lo.min(axis=0)
+            side = min(256, max(1, math.ceil(2.0 * math.sqrt(n_obs))))
+            size = max(float(extent.max()) / side, 1e-6)
+            gx, gy = (min(256, max(1, math.ceil(float(e) / size))) for e in extent)
+            start, items = box_grid(self.lo, self.hi, float(origin[0]), float(origin[1]), size, gx, gy)
+            self.grid = (float(origin[0]), float(origin[1]), size, gx, gy, start, items)
 
     def in_inner(self, p: np.ndarray) -> np.ndarray:
         """Whether points lie in the bounds shrunk by the radius."""
@@ -132,9 +142,19 @@ class _Checker:
         if n_obs == 0 or len(P) == 0:
             return bad
         P, Q = np.ascontiguousarray(P, dtype=float), np.ascontiguousarray(Q, dtype=float)
-        segments_blocked(P, Q, self.centre - self.half, self.centre + self.half, self.centre, self.half,
-                         self.circ_row, self.circles, self.edge_start, self.edge_count, self.edges,
-                         self.radius - _TOL, bad)
+        segments_blocked_grid(P, Q, self.lo, self.hi, self.centre, self.half, self.circ_row, self.circles,
+                              self.edge_start, self.edge_count, self.edges, self.radius - _TOL, bad, *self.grid,
+                              np.full(n_obs, -1, dtype=np.int64))
+        return bad
+
+    def blocked_reference(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+        """:meth:`blocked` asking every obstacle (:func:`fahp.sim.geometry.segments_blocked`): the same verdicts."""
+        bad = ~(self.in_inner(P) & self.in_inner(Q))
+        if len(self.centre) == 0 or len(P) == 0:
+            return bad
+        P, Q = np.ascontiguousarray(P, dtype=float), np.ascontiguousarray(Q, dtype=float)
+        segments_blocked(P, Q, self.lo, self.hi, self.centre, self.half, self.circ_row, self.circles,
+                         self.edge_start, self.edge_count, self.edges, self.radius - _TOL, bad)
         return bad
 
 

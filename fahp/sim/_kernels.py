@@ -151,6 +151,110 @@ def segments_blocked(P, Q, lo, hi, centre, half, circ_row, circles, edge_start, 
                 break
 
 
+@inline
+def grid_cell(v, origin, size, n):
+    """The clamped cell ``floor((v - origin) / size)`` in ``[0, n - 1]`` of a finite ``v``."""
+    k = math.floor((v - origin) / size)
+    return 0 if k < 0 else (n - 1 if k > n - 1 else int(k))
+
+
+@jit
+def box_grid(lo, hi, x0, y0, size, nx, ny):
+    """The boxes ``lo[j]``-``hi[j]`` filed per cell of an ``nx`` x ``ny`` grid (origin ``x0, y0``, square
+    cells of ``size``): ``(start, items)``, cell ``c = row nx + col`` holding the boxes
+    ``items[start[c]:start[c + 1]]`` in increasing order, every box in every cell it meets."""
+    count = np.zeros(nx * ny + 1, dtype=np.int64)
+    for j in range(lo.shape[0]):
+        for row in range(grid_cell(lo[j, 1], y0, size, ny), grid_cell(hi[j, 1], y0, size, ny) + 1):
+            for col in range(grid_cell(lo[j, 0], x0, size, nx), grid_cell(hi[j, 0], x0, size, nx) + 1):
+                count[row * nx + col + 1] += 1
+    start = np.cumsum(count)
+    items = np.empty(start[-1], dtype=np.int64)
+    fill = start[:-1].copy()
+    for j in range(lo.shape[0]):
+        for row in range(grid_cell(lo[j, 1], y0, size, ny), grid_cell(hi[j, 1], y0, size, ny) + 1):
+            for col in range(grid_cell(lo[j, 0], x0, size, nx), grid_cell(hi[j, 0], x0, size, nx) + 1):
+                items[fill[row * nx + col]] = j
+                fill[row * nx + col] += 1
+    return start, items
+
+
+#: [m] how far beyond the segment the cells :func:`segments_blocked_grid` reads reach (rounding is ~1e-13 m).
+GRID_PAD = 1e-6
+
+
+@jit
+def segments_blocked_grid(P, Q, lo, hi, centre, half, circ_row, circles, edge_start, edge_count, edges, limit, bad,
+                          x0, y0, size, gx, gy, start, items, stamp):
+    """:func:`segments_blocked` asking only the obstacles filed (:func:`box_grid`, their boxes ``lo``-``hi``)
+    in the cells the segment crosses: the same answer, since an obstacle closer than ``limit`` to the
+    segment has a box (inflated by more than ``limit``) that the segment meets, in a cell it crosses.
+
+    Row by row, the cells of the segment's stretch over the row's heights, both widened by
+    :data:`GRID_PAD`; ``stamp`` (one entry per obstacle, not ``i`` on entry) asks each obstacle once per
+    segment. Which obstacles are asked and in what order differs; the verdict, an "any", does not.
+    """
+    for i in range(P.shape[0]):
+        if bad[i]:
+            continue
+        px, py, qx, qy = P[i, 0], P[i, 1], Q[i, 0], Q[i, 1]
+        lox, hix = (px, qx) if px <= qx else (qx, px)
+        loy, hiy = (py, qy) if py <= qy else (qy, py)
+        dx, dy = qx - px, qy - py
+        length = math.hypot(dx, dy)
+        nx = -dy / length if length > 0 else 0.0
+        ny = dx / length if length > 0 else 0.0
+        r0 = grid_cell(loy - GRID_PAD, y0, size, gy)
+        r1 = grid_cell(hiy + GRID_PAD, y0, size, gy)
+        for row in range(r0, r1 + 1):
+            ya = max(y0 + row * size - GRID_PAD, loy - GRID_PAD)
+            yb = min(y0 + (row + 1) * size + GRID_PAD, hiy + GRID_PAD)
+            if row == 0:
+                ya = loy - GRID_PAD
+            if row == gy - 1:
+                yb = hiy + GRID_PAD
+            if dy == 0.0:
+                xa, xb = lox, hix
+            else:
+                xa = px + (ya - py) / dy * dx
+                xb = px + (yb - py) / dy * dx
+                if xb < xa:
+                    xa, xb = xb, xa
+                xa = max(xa, lox)
+                xb = min(xb, hix)
+            c0 = grid_cell(xa - GRID_PAD, x0, size, gx)
+            c1 = grid_cell(xb + GRID_PAD, x0, size, gx)
+            for col in range(c0, c1 + 1):
+                cell = row * gx + col
+                for m in range(start[cell], start[cell + 1]):
+                    j = items[m]
+                    if stamp[j] == i:
+                        continue
+                    stamp[j] = i
+                    # segments_blocked's two culls, then its exact tests (written out here: a helper
+                    # handed these arrays costs their reference counts on every call)
+                    if not (lox <= hi[j, 0] and hix >= lo[j, 0] and loy <= hi[j, 1] and hiy >= lo[j, 1]):
+                        continue
+                    off = abs(nx * (centre[j, 0] - px) + ny * (centre[j, 1] - py))
+                    if not off <= abs(nx) * half[j, 0] + abs(ny) * half[j, 1]:
+                        continue
+                    c = circ_row[j]
+                    if c >= 0 and point_segment(circles[c, 0], circles[c, 1], px, py, dx, dy) - circles[c, 2] < limit:
+                        bad[i] = True
+                        break
+                    for k in range(edge_start[j], edge_start[j] + edge_count[j]):
+                        ax, ay = edges[k, 0, 0], edges[k, 0, 1]
+                        if segment_segment(px, py, dx, dy, ax, ay, edges[k, 1, 0] - ax, edges[k, 1, 1] - ay) < limit:
+                            bad[i] = True
+                            break
+                    if bad[i]:
+                        break
+                if bad[i]:
+                    break
+            if bad[i]:
+                break
+
+
 # --- the laser range finder: beams against segments and circles -------------------------
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._kernels import points_nearest, segments_blocked, segments_nearest
+from ._kernels import box_grid, points_nearest, segments_blocked, segments_blocked_grid, segments_nearest
 
 __all__ = [
     "polygon_edges",
@@ -26,6 +26,8 @@ __all__ = [
     "points_nearest",
     "segments_nearest",
     "segments_blocked",
+    "box_grid",
+    "segments_blocked_grid",
 ]
 
 

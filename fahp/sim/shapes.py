@@ -108,8 +108,12 @@ class Rect(_Shape):
         return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
 
     def edges(self) -> np.ndarray:
-        """Outline as counter-clockwise segments, shape (4, 2, 2) [m]."""
-        return polygon_edges(self.vertices())
+        """Outline as counter-clockwise segments, shape (4, 2, 2) [m] (read-only, made once)."""
+        return self._edges
+
+    @cached_property
+    def _edges(self) -> np.ndarray:
+        return _readonly(polygon_edges(self.vertices()))
 
     def _contains(self, p: np.ndarray) -> np.ndarray:
         return (
@@ -202,8 +206,12 @@ class Polygon(_Shape):
         return ring if signed_area(ring) > 0 else ring[::-1].copy()
 
     def edges(self) -> np.ndarray:
-        """Outline as counter-clockwise segments, shape (V, 2, 2) [m]."""
-        return polygon_edges(self.ccw_vertices())
+        """Outline as counter-clockwise segments, shape (V, 2, 2) [m] (read-only, made once)."""
+        return self._edges
+
+    @cached_property
+    def _edges(self) -> np.ndarray:
+        return _readonly(polygon_edges(self.ccw_vertices()))
 
     def _contains(self, p: np.ndarray) -> np.ndarray:
         return points_in_polygon(p, self.edges())
