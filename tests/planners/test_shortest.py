@@ -368,8 +368,12 @@ def test_segment_checker_is_the_numpy_formulation():
             P[:500] = corners[rng.integers(len(corners), size=500)] + [radius, 0.0]
             Q[500:800] = corners[rng.integers(len(corners), size=300)] - [0.0, radius]
             Q[800:900] = P[800:900]
+            Q[900:1000, 1] = P[900:1000, 1]  # horizontal and vertical ones, across the grid's cells
+            Q[1000:1100, 0] = P[1000:1100, 0]
+            Q[1100:1200] = np.column_stack([rng.uniform(x0, x1, 100), rng.uniform(y0, y1, 100)])  # long ones
             got, want = ch.blocked(P, Q), _numpy_blocked(ch, P, Q)
             assert np.array_equal(got, want)
+            assert np.array_equal(ch.blocked_reference(P, Q), want)  # every obstacle asked: the same verdicts
             assert 0.05 < got.mean() < 0.95
 
 
