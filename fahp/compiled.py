@@ -8,7 +8,8 @@ the module (``__pycache__``), so a process after the first loads it in
 milliseconds. numba's cache notices changes to the compiled function's own
 file only, so a compiled function calls compiled functions of its own module
 only. Used by :mod:`fahp.planners.memory`, :mod:`fahp.planners.dwa`, :mod:`fahp.sim.shapes`,
-:mod:`fahp.sim.lrf`, :mod:`fahp.sim.geometry` and :mod:`fahp.planners.route`.
+:mod:`fahp.sim.lrf`, :mod:`fahp.sim.geometry`, :mod:`fahp.sim.clearance`,
+:mod:`fahp.planners.route` and :mod:`fahp.planners.shortest`.
 """
 
 from __future__ import annotations

@@ -7,16 +7,17 @@
 the number of workers. :func:`summary` gives per level and planner the
 success, the collision rate with its Wilson interval, the median and
 5th-percentile minimum clearance and the shares of the path with a gap below
-0.1 m and 0.5 m. The study (22,000 runs) takes about 80 minutes on two cores, so
+0.1 m and 0.5 m. The study (22,000 runs) takes about 34 minutes on two cores, so
 ``python -m fahp.experiments.robustness`` writes ``data/results/robustness.csv``
-(``--extend`` runs only what the CSV lacks); notebook 11 reads it and re-runs a
-seeded subset against it."""
+(``--extend`` runs only what the CSV lacks; a progress line every 500 runs); notebook
+11 reads it and re-runs a seeded subset against it."""
 
 from __future__ import annotations
 
 import argparse
 import os
 import sys
+import time
 
 import numpy as np
 import pandas as pd
@@ -28,7 +29,7 @@ from . import factory, generate, metrics
 from .parallel import ordered_map
 
 __all__ = ["LEVELS", "SEEDS", "PLANNERS", "BENCHMARK_WORLDS", "study_worlds", "noise_seed", "run_one",
-           "run_robustness", "wilson", "summary", "CSV", "seeds_of", "COLUMNS",
+           "study_tasks", "run_robustness", "wilson", "summary", "CSV", "seeds_of", "COLUMNS",
            "in_task_order"]
 
 LEVELS = ("none", "typical", "harsh")
@@ -91,6 +92,19 @@ def seeds_of(planner: str, level: str, seeds=None) -> tuple:
     return chosen[:1] if level == "none" else chosen
 
 
+def study_tasks(worlds=None, planners=None, levels=LEVELS, seeds=None, skip=frozenset()) -> list:
+    """The ``(level, seed, world index, world, planner)`` tasks of :func:`run_robustness`, in its order."""
+    worlds = list(enumerate(study_worlds() if worlds is None else worlds)) if not (
+        worlds and isinstance(worlds[0], tuple)) else list(worlds)
+    planners = list(PLANNERS if planners is None else planners)
+    unknown = [p for p in planners if p not in PLANNERS]
+    if unknown:
+        raise ValueError(f"unknown planner(s) {unknown}; choose from {list(PLANNERS)}")
+    top = sorted({s for p in planners for level in levels for s in seeds_of(p, level, seeds)})
+    return [(level, seed, i, w, p) for level in levels for seed in top for i, w in worlds for p in planners
+            if seed in seeds_of(p, level, seeds) and (level, seed, i, p) not in skip]
+
+
 def run_robustness(worlds=None, planners=None, levels=LEVELS, seeds=None, processes: int = 2,
                    progress=None, scheduler: str | None = None, skip=frozenset()) -> pd.DataFrame:
     """Every (level, seed, world, planner) run: one row each, ordered by level, seed, world, planner.
@@ -100,15 +114,7 @@ def run_robustness(worlds=None, planners=None, levels=LEVELS, seeds=None, proces
     those tasks out (a study extended by more seeds runs only what is new).
     """
     processes = validate.integer(processes, "processes", minimum=1)
-    worlds = list(enumerate(study_worlds() if worlds is None else worlds)) if not (
-        worlds and isinstance(worlds[0], tuple)) else list(worlds)
-    planners = list(PLANNERS if planners is None else planners)
-    unknown = [p for p in planners if p not in PLANNERS]
-    if unknown:
-        raise ValueError(f"unknown planner(s) {unknown}; choose from {list(PLANNERS)}")
-    top = sorted({s for p in planners for level in levels for s in seeds_of(p, level, seeds)})
-    tasks = [(level, seed, i, w, p) for level in levels for seed in top for i, w in worlds for p in planners
-             if seed in seeds_of(p, level, seeds) and (level, seed, i, p) not in skip]
+    tasks = study_tasks(worlds, planners, levels, seeds, skip)
     order = sorted(range(len(tasks)), key=lambda k: 0 if tasks[k][4].startswith("DWA") else 1)  # long first
     return pd.DataFrame(ordered_map(run_one, tasks, processes, order=order, progress=progress,
                                     scheduler=scheduler), columns=COLUMNS)
@@ -169,16 +175,18 @@ def main(argv=None) -> int:
     ap.add_argument("--extend", action="store_true",
                     help="keep the runs already in --out and run only the missing ones (e.g. after more seeds)")
     args = ap.parse_args(argv)
-    def log(it):  # a line per 500 runs on stderr, none in the CSV
-        for k, row in enumerate(it, 1):
-            if k % 500 == 0:
-                print(f"{k} runs", file=sys.stderr, flush=True)
-            yield row
-
     old = pd.read_csv(args.out) if args.extend and os.path.exists(args.out) else pd.DataFrame(columns=COLUMNS)
     skip = set(zip(old["level"], old["seed"], old["world_index"], old["planner"]))
+    total, began = len(study_tasks(skip=skip)), time.monotonic()
+
+    def log(it):  # a line per 500 runs on stderr (done, of how many, minutes so far), none in the CSV
+        for k, row in enumerate(it, 1):
+            if k % 500 == 0 or k == total:
+                print(f"{k}/{total} runs, {(time.monotonic() - began) / 60:.1f} min", file=sys.stderr, flush=True)
+            yield row
+
     new = run_robustness(processes=args.processes, progress=log, scheduler=args.scheduler, skip=skip)
-    df = in_task_order(pd.concat([old, new], ignore_index=True)) if len(old) else new
+    df = in_task_order(pd.concat([old, new], ignore_index=True)) if len(old) and len(new) else (new if len(new) else old)
     df.to_csv(args.out, index=False, float_format="%.6f")
     print(summary(df).round(3).to_string())
     return 0

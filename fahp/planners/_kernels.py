@@ -1,10 +1,11 @@
-"""The planners' compiled loops (their memory of points, the DWA's window, the route's look-ups).
+"""The planners' compiled loops (their memory of points, the DWA's window, the route's look-ups and
+clusters, the shortest path's bitangents).
 
 Every kernel is :data:`fahp.compiled.jit` (no fastmath: each operation is the
 one written, in the order written) and calls compiled functions of this module
 only, which keeps numba's on-disk cache valid. Each docstring names the numpy
-expression it gives bit for bit; the numpy references the tests hold the DWA's
-kernels to (:func:`rollout_reference`, :func:`held_reference`) live here too.
+expression it gives bit for bit; the numpy (or scipy) references the tests hold
+the kernels to (:func:`rollout_reference`, :func:`components_reference`, ...) live here too.
 """
 
 from __future__ import annotations
@@ -703,7 +704,7 @@ def bitangents(centres, rho, full, cos_lo, sin_lo, sin_hi, cos_hi, ii, jj, pts, 
     return t
 
 
-# --- numpy references of the DWA's kernels -----------------------------------------
+# --- numpy references of the kernels -----------------------------------------------
 
 
 def sinc_reference(x: np.ndarray) -> np.ndarray:

@@ -24,6 +24,10 @@ def test_the_study_has_its_declared_size():
     assert len(worlds) == 60 + robustness.BENCHMARK_WORLDS
     runs = sum(len(robustness.seeds_of(p, level)) for level in robustness.LEVELS for p in robustness.PLANNERS)
     assert runs * len(worlds) == 22000
+    tasks = robustness.study_tasks(list(enumerate(worlds)))
+    assert len(tasks) == 22000 and tasks[0][:3] == ("none", 0, 0) and tasks[-1][:3] == ("harsh", 4, 199)
+    skip = {(level, seed, i, p) for level, seed, i, _, p in tasks[:100]}
+    assert robustness.study_tasks(list(enumerate(worlds)), skip=skip) == tasks[100:]
     # FAHP_safe's claim at typical noise rests on at least 1000 runs
     assert len(robustness.seeds_of("FAHP_safe", "typical")) * len(worlds) >= 1000
 
