@@ -649,7 +649,8 @@ def on_wedge(nx, ny, full, cos_lo, sin_lo, sin_hi, cos_hi):
 @jit
 def bitangents(centres, rho, full, cos_lo, sin_lo, sin_hi, cos_hi, ii, jj, pts, nrm):
     """:func:`fahp.planners.shortest._bitangents_reference`, pair by pair: into ``ii``, ``jj`` (the circles),
-    ``pts`` (T, 4: both tangent points) and ``nrm`` (T, 4: both directions); returns T.
+    ``pts`` (T, 4: both tangent points) and ``nrm`` (T, 4: both directions); returns T, or -1 if the
+    arrays cannot hold them all.
 
     Blocks in the reference's order (outer tangents, then inner; the ``+`` root, then the ``-``), each
     over the pairs i < j in ``numpy.triu_indices`` order; every number formed by the reference's
@@ -690,6 +691,8 @@ def bitangents(centres, rho, full, cos_lo, sin_lo, sin_hi, cos_hi, ii, jj, pts, 
                 if not (on_wedge(nx, ny, full[i], cos_lo[i], sin_lo[i], sin_hi[i], cos_hi[i])
                         and on_wedge(mx, my, full[j], cos_lo[j], sin_lo[j], sin_hi[j], cos_hi[j])):
                     continue
+                if t == ii.shape[0]:
+                    return -1
                 ii[t] = i
                 jj[t] = j
                 pts[t, 0] = centres[i, 0] + rho[i] * nx

@@ -52,6 +52,9 @@ _TWO_PI = 2.0 * math.pi
 #: Rounds of lazy arc checking before all remaining arcs are checked at once.
 _LAZY_ROUNDS = 8
 
+#: Bitangents per circle the first arrays of :func:`_bitangents` hold (a dense hall keeps about 115).
+_BITANGENT_ROOM = 128
+
 
 @dataclass(frozen=True)
 class ShortestPath:
@@ -225,13 +228,18 @@ def _bitangents(centres, rho, lo, span):
     """:func:`_bitangents_reference` by the compiled :func:`fahp.planners._kernels.bitangents`: the same
     arrays, bit for bit, without the (pairs x 4) temporaries."""
     K = len(centres)
-    cap = 2 * K * (K - 1)  # four tangents per pair at most
+    most = 2 * K * (K - 1)  # four tangents per pair at most; the wedges keep far fewer
+    cap = min(most, _BITANGENT_ROOM * K + 1024)
     hi = lo + span
-    ii, jj = np.empty(cap, dtype=np.int64), np.empty(cap, dtype=np.int64)
-    pts, nrm = np.empty((cap, 4)), np.empty((cap, 4))
-    t = _kernels.bitangents(np.ascontiguousarray(centres, dtype=float), np.ascontiguousarray(rho, dtype=float),
-                            span >= _TWO_PI, np.cos(lo), np.sin(lo), np.sin(hi), np.cos(hi), ii, jj, pts, nrm)
-    return ii[:t], jj[:t], pts[:t, :2], pts[:t, 2:], nrm[:t, :2], nrm[:t, 2:]
+    args = (np.ascontiguousarray(centres, dtype=float), np.ascontiguousarray(rho, dtype=float), span >= _TWO_PI,
+            np.cos(lo), np.sin(lo), np.sin(hi), np.cos(hi))
+    while True:
+        ii, jj = np.empty(cap, dtype=np.int64), np.empty(cap, dtype=np.int64)
+        pts, nrm = np.empty((cap, 4)), np.empty((cap, 4))
+        t = _kernels.bitangents(*args, ii, jj, pts, nrm)
+        if t >= 0:
+            return ii[:t], jj[:t], pts[:t, :2], pts[:t, 2:], nrm[:t, :2], nrm[:t, 2:]
+        cap = min(most, 4 * cap)  # too many for the arrays: again, with room for four times as many
 
 
 def _bitangents_reference(centres, rho, lo, span):

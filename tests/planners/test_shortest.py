@@ -377,6 +377,31 @@ def test_segment_checker_is_the_numpy_formulation():
             assert 0.05 < got.mean() < 0.95
 
 
+@pytest.mark.parametrize("room", [128, 0])  # 0: the first arrays hold 1024, so the dense hall needs more
+def test_compiled_bitangents_are_the_numpy_formulation_bit_for_bit(room, monkeypatch):
+    from fahp.planners import shortest
+
+    monkeypatch.setattr(shortest, "_BITANGENT_ROOM", room)
+    from fahp.experiments.factory import load_cluttered_factory
+    from fahp.experiments.generate import generate_world
+    from fahp.planners import _kernels as K
+    from fahp.planners.shortest import _arc_circles, _bitangents, _bitangents_reference
+
+    for w in (load_cluttered_factory(), generate_world(3), generate_world(7, kind="dense")):
+        for radius in (0.3, 0.4):
+            centres, rho, lo, span = _arc_circles(w, radius)
+            got, want = _bitangents(centres, rho, lo, span), _bitangents_reference(centres, rho, lo, span)
+            assert len(want[0]) > 100
+            for a, b in zip(got, want):
+                assert a.dtype == b.dtype and np.array_equal(a, b)
+    # arrays too small for every bitangent: the kernel says so rather than dropping any
+    centres, rho, lo, span = _arc_circles(generate_world(3), 0.3)
+    small = 10
+    args = (centres, rho, span >= 2 * np.pi, np.cos(lo), np.sin(lo), np.sin(lo + span), np.cos(lo + span))
+    out = (np.empty(small, dtype=np.int64), np.empty(small, dtype=np.int64), np.empty((small, 4)), np.empty((small, 4)))
+    assert K.bitangents(*args, *out) == -1
+
+
 def test_a_remembered_path_is_returned_and_a_wrong_one_refused():
     from fahp.planners import shortest
 
