@@ -115,40 +115,19 @@ def segments_nearest(P, D, A, E, C, dist, index):
 def segments_blocked(P, Q, lo, hi, centre, half, circ_row, circles, edge_start, edge_count, edges, limit, bad):
     """``bad[i] |=`` whether an obstacle comes closer than ``limit`` to the segment P[i] -> Q[i].
 
-    Obstacle j is asked about only if its box ``lo[j]``-``hi[j]`` meets the segment's and the
-    segment's line passes within ``|n . half[j]|`` of ``centre[j]`` (``n`` its unit normal): a
-    circle (row ``circ_row[j]`` of ``circles``, -1 if none) by the distance from its centre less its
-    radius, an outline by the :func:`segment_distance` to each of its edges
+    Every obstacle j is asked, in index order: :func:`segments_blocked_grid` on a grid of one cell
+    holding them all. Obstacle j is asked about only if its box ``lo[j]``-``hi[j]`` meets the
+    segment's and the segment's line passes within ``|n . half[j]|`` of ``centre[j]`` (``n`` its unit
+    normal): a circle (row ``circ_row[j]`` of ``circles``, -1 if none) by the distance from its centre
+    less its radius, an outline by the :func:`segment_distance` to each of its edges
     ``edges[edge_start[j]:edge_start[j] + edge_count[j]]``. The arithmetic of those numpy functions,
     operation by operation (``fahp.planners.shortest`` used them on the pairs the same two culls left).
     """
-    for i in range(P.shape[0]):
-        if bad[i]:
-            continue
-        px, py, qx, qy = P[i, 0], P[i, 1], Q[i, 0], Q[i, 1]
-        lox, hix = (px, qx) if px <= qx else (qx, px)
-        loy, hiy = (py, qy) if py <= qy else (qy, py)
-        dx, dy = qx - px, qy - py
-        length = math.hypot(dx, dy)
-        nx = -dy / length if length > 0 else 0.0
-        ny = dx / length if length > 0 else 0.0
-        for j in range(centre.shape[0]):
-            if not (lox <= hi[j, 0] and hix >= lo[j, 0] and loy <= hi[j, 1] and hiy >= lo[j, 1]):
-                continue
-            off = abs(nx * (centre[j, 0] - px) + ny * (centre[j, 1] - py))
-            if not off <= abs(nx) * half[j, 0] + abs(ny) * half[j, 1]:
-                continue
-            c = circ_row[j]
-            if c >= 0 and point_segment(circles[c, 0], circles[c, 1], px, py, dx, dy) - circles[c, 2] < limit:
-                bad[i] = True
-                break
-            for k in range(edge_start[j], edge_start[j] + edge_count[j]):
-                ax, ay = edges[k, 0, 0], edges[k, 0, 1]
-                if segment_segment(px, py, dx, dy, ax, ay, edges[k, 1, 0] - ax, edges[k, 1, 1] - ay) < limit:
-                    bad[i] = True
-                    break
-            if bad[i]:
-                break
+    n = centre.shape[0]
+    start = np.zeros(2, dtype=np.int64)
+    start[1] = n
+    segments_blocked_grid(P, Q, lo, hi, centre, half, circ_row, circles, edge_start, edge_count, edges, limit, bad,
+                          0.0, 0.0, 1.0, 1, 1, start, np.arange(n), np.full(n, -1, dtype=np.int64))
 
 
 @inline
@@ -186,8 +165,8 @@ GRID_PAD = 1e-6
 @jit
 def segments_blocked_grid(P, Q, lo, hi, centre, half, circ_row, circles, edge_start, edge_count, edges, limit, bad,
                           x0, y0, size, gx, gy, start, items, stamp):
-    """:func:`segments_blocked` asking only the obstacles filed (:func:`box_grid`, their boxes ``lo``-``hi``)
-    in the cells the segment crosses: the same answer, since an obstacle closer than ``limit`` to the
+    """Whether an obstacle comes closer than ``limit`` to each segment (as :func:`segments_blocked`),
+    asking only the obstacles filed (:func:`box_grid`, their boxes ``lo``-``hi``) in the cells it crosses: the same answer, since an obstacle closer than ``limit`` to the
     segment has a box (inflated by more than ``limit``) that the segment meets, in a cell it crosses.
 
     Row by row, the cells of the segment's stretch over the row's heights, both widened by
@@ -231,8 +210,8 @@ def segments_blocked_grid(P, Q, lo, hi, centre, half, circ_row, circles, edge_st
                     if stamp[j] == i:
                         continue
                     stamp[j] = i
-                    # segments_blocked's two culls, then its exact tests (written out here: a helper
-                    # handed these arrays costs their reference counts on every call)
+                    # the box and line culls, then the exact tests (written out here: a helper handed
+                    # these arrays costs their reference counts on every call)
                     if not (lox <= hi[j, 0] and hix >= lo[j, 0] and loy <= hi[j, 1] and hiy >= lo[j, 1]):
                         continue
                     off = abs(nx * (centre[j, 0] - px) + ny * (centre[j, 1] - py))
