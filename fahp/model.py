@@ -11,7 +11,8 @@ symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 06); how a robot that knows only its scan moves (:func:`candidate_reach`,
 :data:`SENSE_FLOOR`, :data:`SENSE_BEAMS`, :data:`MAP_KINDS`; docs/knowledge.md); and what
 noise asks of it (:data:`GOAL_TOLERANCE`, :data:`MARGIN`, :data:`STRETCH`, :data:`SAFE_DISTANCE`,
-:data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md).
+:data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md); and what Table 8's "steep turns" count
+(:data:`STEEP_TURN_DEG`; docs/metrics.md).
 This module imports nothing of the package.
 """
 
@@ -24,7 +25,7 @@ import numpy as np
 
 __all__ = ["ROTATION", "COST_RULE", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
            "GOAL_TOLERANCE", "MARGIN", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
-           "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS"]
+           "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG"]
 
 ROTATION = "turn"
 COST_RULE = "epsilon"
@@ -150,3 +151,10 @@ SAFE_RM = ((1.0, 3.0, 1.0), (1 / 3, 1.0, 1 / 3), (1.0, 3.0, 1.0))
 #: obstacle (people, boxes, no kind) is unknown and only the LRF reveals it. The route planners plan
 #: on this map; no other sub-goal planner has one.
 MAP_KINDS = frozenset({"wall", "station", "rack", "pillar"})
+
+#: [deg] Table 8's "steep turn", which the paper does not define: a heading change of more than this
+#: between consecutive pieces of the path one sensing range long (the path resampled every ``r_s`` of
+#: arc length, :func:`fahp.experiments.metrics.steep_turns`): the paper's sub-goal step, so a sub-goal
+#: path, a dense APF path and a unicycle trajectory are counted over the same distances; 30 degrees is
+#: a third of a right angle (docs/metrics.md, where the count is drawn against the threshold).
+STEEP_TURN_DEG = 30.0

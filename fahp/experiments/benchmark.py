@@ -61,7 +61,7 @@ def run_one(task, shortest: dict) -> dict:
     row = {"world": world.name, "kind": world_kind(world), "planner": name, "knows": knows,
            "shortest_m": shortest[world.name]}
     r = run_planner(name, world)
-    m = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max, spacing=world.robot.sensor_range)
+    m = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max)
     reached = r.status == "reached"
     c = r.contact
     return {

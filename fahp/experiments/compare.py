@@ -85,11 +85,10 @@ def table8(world, results: dict, processes: int = 1) -> pd.DataFrame:
 
 def _row(world, name: str, r) -> dict:
     """One row of :func:`table8`: the ideal and the unicycle-executed metrics of result ``r``."""
-    spacing = world.robot.sensor_range
-    ideal = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max, spacing=spacing)
+    ideal = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max)
     status_u, path_u = _execute(world, name, r)
     done = status_u == "reached"
-    exe = metrics.path_metrics(world, path_u, r.subgoal_safety, r.sm_max, spacing=spacing)
+    exe = metrics.path_metrics(world, path_u, r.subgoal_safety, r.sm_max)
     return {
         ("ideal", "distance_m"): ideal.distance, ("ideal", "safety_score"): ideal.safety_score,
         ("ideal", "steep_turns"): ideal.steep_turns, ("ideal", "min_clearance_m"): ideal.min_clearance,

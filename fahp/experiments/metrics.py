@@ -2,8 +2,9 @@
 
 ``distance`` [m] of the travelled polyline; ``safety_score`` [-], 100 times the
 mean safety margin (rebuilt Eq. 17) of the chosen sub-goals over its plateau;
-``steep_turns``, heading changes above a threshold (default 30 degrees) between
-pieces of the path one sensing range long; ``min_clearance`` [m], the smallest
+``steep_turns``, heading changes above :data:`fahp.model.STEEP_TURN_DEG` between
+pieces of the path one sensing range long (the one count: every table, notebook,
+figure and the CLI call :func:`steep_turns` with the robot's range); ``min_clearance`` [m], the smallest
 distance from the centre line to any obstacle or wall; ``mean_clearance`` [m]
 and ``near_fraction`` [-] (the share of the path within
 :data:`NEAR_OBSTACLE_M` of an obstacle), which see the whole path, not only
@@ -19,6 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import validate
+from ..model import STEEP_TURN_DEG
 from ..angles import wrap_angle
 from ..sim.clearance import clearance, segments_clearance
 from ..sim.shapes import World
@@ -26,9 +28,6 @@ from ..sim.shapes import World
 __all__ = ["result_dict", "dumps_result", "save_result", "STEEP_TURN_DEG", "Metrics", "path_length", "heading_changes", "resample", "steep_turns",
            "safety_score", "min_clearance", "path_metrics", "NEAR_OBSTACLE_M", "CLEARANCE_STEP",
            "clearance_profile", "mean_clearance", "near_fraction"]
-
-#: [deg] default threshold of a steep turn.
-STEEP_TURN_DEG = 30.0
 
 #: [m] a stretch of path whose centre line is closer than this to an obstacle
 #: or wall counts as "near" in :func:`near_fraction`.
@@ -98,18 +97,17 @@ def resample(path, spacing: float) -> np.ndarray:
     return np.column_stack((np.interp(q, s, xy[:, 0]), np.interp(q, s, xy[:, 1])))
 
 
-def steep_turns(path, threshold_deg: float = STEEP_TURN_DEG, min_step: float = 1e-9,
-                spacing: float | None = None) -> int:
-    """Number of heading changes above ``threshold_deg`` [deg] along the path.
+def steep_turns(path, threshold_deg: float = STEEP_TURN_DEG, *, spacing: float) -> int:
+    """Number of steep turns along the path: heading changes above ``threshold_deg`` [deg] between
+    consecutive pieces ``spacing`` [m] long.
 
-    With ``spacing`` [m] the path is first resampled every ``spacing`` of arc
-    length (:func:`resample`), so heading changes are measured over equal distances.
+    The path is first resampled every ``spacing`` of arc length (:func:`resample`), so a
+    dense trajectory and a polyline of long moves are counted over equal distances. The
+    tables use the robot's sensing range (:func:`path_metrics`, :data:`fahp.model.STEEP_TURN_DEG`).
     """
     if not 0 <= validate.finite(threshold_deg, "threshold_deg") < 180:
         raise ValueError(f"threshold_deg must be in [0, 180), got {threshold_deg}")
-    if spacing is not None:
-        path = resample(path, spacing)
-    return int(np.count_nonzero(heading_changes(path, min_step) > np.deg2rad(threshold_deg)))
+    return int(np.count_nonzero(heading_changes(resample(path, spacing)) > np.deg2rad(threshold_deg)))
 
 
 def safety_score(subgoal_safety, sm_max: float) -> float:
@@ -204,13 +202,14 @@ def _near_of_profile(s: np.ndarray, c: np.ndarray, near: float) -> float:
 
 
 def path_metrics(world: World, path, subgoal_safety, sm_max: float,
-                 threshold_deg: float = STEEP_TURN_DEG, spacing: float | None = None) -> Metrics:
-    """All metrics of one run (see the module docstring for the definitions)."""
+                 threshold_deg: float = STEEP_TURN_DEG) -> Metrics:
+    """All metrics of one run (see the module docstring for the definitions); steep turns over
+    pieces one sensing range of ``world.robot`` long."""
     profile = clearance_profile(world, path)  # sampled once for both clearance averages
     return Metrics(
         distance=path_length(path),
         safety_score=safety_score(subgoal_safety, sm_max),
-        steep_turns=steep_turns(path, threshold_deg, spacing=spacing),
+        steep_turns=steep_turns(path, threshold_deg, spacing=world.robot.sensor_range),
         min_clearance=min_clearance(world, path),
         decisions=int(np.asarray(subgoal_safety).size),
         mean_clearance=_mean_of_profile(*profile),
@@ -219,8 +218,6 @@ def path_metrics(world: World, path, subgoal_safety, sm_max: float,
 
 
 def result_dict(world: World, result, threshold_deg: float = STEEP_TURN_DEG, **meta) -> dict:
-    # Heading changes are taken over pieces one sensing range long (the sub-goal
-    # step), so dense paths (APF, unicycle) count like sub-goal polylines.
     """A navigation result in the CLI's JSON format.
 
     Keys: ``status``, ``path`` (``[[x, y, theta], ...]``), ``distance``,
@@ -230,8 +227,7 @@ def result_dict(world: World, result, threshold_deg: float = STEEP_TURN_DEG, **m
     ``meta`` given (e.g. the planner's settings). Floats are rounded to 1e-9
     so the file is stable across runs and platforms' last-bit noise.
     """
-    spacing = world.robot.sensor_range
-    m = path_metrics(world, result.path, result.subgoal_safety, result.sm_max, threshold_deg, spacing=spacing)
+    m = path_metrics(world, result.path, result.subgoal_safety, result.sm_max, threshold_deg)
     r9 = lambda x: round(float(x), 9)
     score = None if np.isnan(m.safety_score) else r9(m.safety_score)
     return {
@@ -241,7 +237,7 @@ def result_dict(world: World, result, threshold_deg: float = STEEP_TURN_DEG, **m
         "safety_score": score,
         "steep_turns": m.steep_turns,
         "steep_turn_threshold_deg": threshold_deg,
-        "steep_turn_spacing_m": spacing,
+        "steep_turn_spacing_m": world.robot.sensor_range,
         "min_clearance": r9(m.min_clearance),
         "decisions": m.decisions,
         "mean_clearance": r9(m.mean_clearance),

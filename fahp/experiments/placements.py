@@ -147,8 +147,7 @@ def _row(task, world_fn, runners, threshold_deg) -> dict:
     r = runners[name](world)
     if r.contact is None:
         check_path(world, np.asarray(r.path)[:, :2], world.robot.radius)
-    m = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max, threshold_deg,
-                             spacing=world.robot.sensor_range)
+    m = metrics.path_metrics(world, r.path, r.subgoal_safety, r.sm_max, threshold_deg)
     return {
         "world": world.name, "seed": seed, "method": name, "status": r.status,
         "reached": r.status == "reached", "collision": r.contact is not None,

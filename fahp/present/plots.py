@@ -374,25 +374,29 @@ def subgoal_safety(ax, path, safety, sm_max=1.0, label=None, line: bool = True):
     return sc
 
 
-def threshold_curve(ax, results: dict, thresholds=None, used=None, paper=None):
+def threshold_curve(ax, results: dict, spacing: float, thresholds=None, used=None, paper=None):
     """Steep-turn count against the threshold for several paths (``{label: path}``).
 
     Parameters
     ----------
+    spacing : float
+        [m] the length of the pieces between which turns are taken
+        (:func:`fahp.experiments.metrics.steep_turns`; the tables use the robot's sensing range).
     used : float, optional
         The threshold the tables use [deg], marked by a vertical line
-        (default :data:`fahp.experiments.metrics.STEEP_TURN_DEG`).
+        (default :data:`fahp.model.STEEP_TURN_DEG`).
     paper : mapping, optional
         ``{label: count}``: the paper's counts (data/paper/table8.csv), drawn as
         thin horizontal lines across every threshold: the paper states none, so
         its count belongs to no point of the axis.
     """
-    from ..experiments.metrics import STEEP_TURN_DEG, steep_turns
+    from ..experiments.metrics import steep_turns
+    from ..model import STEEP_TURN_DEG
 
     thresholds = np.arange(5, 91, 5) if thresholds is None else thresholds
     used = STEEP_TURN_DEG if used is None else used
     for label, p in results.items():
-        ax.plot(thresholds, [steep_turns(p, t) for t in thresholds], marker=".", label=label,
+        ax.plot(thresholds, [steep_turns(p, t, spacing=spacing) for t in thresholds], marker=".", label=label,
                 color=COLORS.get(label), ls=LINESTYLES.get(label, "-"))
     ax.axvline(used, color="0.3", lw=0.7, ls=":")
     ax.annotate(f"{used:g}\N{DEGREE SIGN} used in the tables", (used, 0.42), xycoords=("data", "axes fraction"),

@@ -12,14 +12,51 @@ def test_path_length_and_turns_hand_computed():
     square = np.array([[0, 0], [1, 0], [1, 1], [2, 1], [2.5, 1 + np.sqrt(3) / 2]])
     assert metrics.path_length(square) == pytest.approx(4.0)
     np.testing.assert_allclose(np.rad2deg(metrics.heading_changes(square)), [90, 90, 60])
-    assert metrics.steep_turns(square, 30) == 3
-    assert metrics.steep_turns(square, 60) == 2
-    assert metrics.steep_turns(square, 90) == 0
+    assert metrics.steep_turns(square, 30, spacing=1.0) == 3  # 1 m pieces: the vertices themselves
+    assert metrics.steep_turns(square, 60, spacing=1.0) == 2
+    assert metrics.steep_turns(square, 90, spacing=1.0) == 0
+
+
+def test_a_turn_is_taken_per_piece_of_path_not_per_vertex():
+    # A 40 degree corner 1 m into the path: the first 2 m piece ends 1 m after it, so its chord
+    # leaves at atan2(sin 40, 1 + cos 40) = 20 degrees and the second at 40: no turn above 30 per 2 m,
+    # one between the 1 m pieces (the vertex itself).
+    a = np.deg2rad(40.0)
+    p = np.array([[0, 0], [1, 0], [1 + 3 * np.cos(a), 3 * np.sin(a)]])
+    np.testing.assert_allclose(np.rad2deg(metrics.heading_changes(metrics.resample(p, 2.0))), [20], atol=1e-9)
+    assert metrics.steep_turns(p, 30, spacing=2.0) == 0
+    assert metrics.steep_turns(p, 30, spacing=1.0) == 1
+    assert metrics.steep_turns(p, 15, spacing=2.0) == 1
+    # A right angle 1 m in: the chords of (0, 0) -> (1, 1) -> (1, 3) turn 45 and then 45 degrees.
+    assert metrics.steep_turns([[0, 0], [1, 0], [1, 3]], 30, spacing=2.0) == 1
+
+
+def test_path_metrics_counts_per_sensing_range():
+    # 1 m pieces would count the corner; path_metrics takes WORLD's 2 m sensing range.
+    a = np.deg2rad(40.0)
+    p = np.array([[1, 1, 0], [2, 1, 0], [2 + 3 * np.cos(a), 1 + 3 * np.sin(a), 0]])
+    assert WORLD.robot.sensor_range == 2.0
+    assert metrics.path_metrics(WORLD, p, [1.0], 1.0).steep_turns == 0
+    assert metrics.result_dict(WORLD, _result(p))["steep_turns"] == 0
+
+
+def _result(path):
+    from fahp.sim.result import NavigationResult
+
+    return NavigationResult("reached", np.asarray(path, float), np.ones(1), 1.0, "AHP_dist")
 
 
 def test_repeated_samples_have_no_direction():
     p = np.array([[0, 0], [1, 0], [1, 0], [2, 0]])
-    assert metrics.steep_turns(p, 1) == 0
+    assert metrics.steep_turns(p, 1, spacing=0.5) == 0
+    np.testing.assert_array_equal(metrics.heading_changes(p), [0])  # the repeat dropped: two segments, one change
+
+
+def test_steep_turns_needs_a_spacing():
+    with pytest.raises(TypeError, match="spacing"):
+        metrics.steep_turns([[0, 0], [1, 0], [2, 1]], 30)
+    with pytest.raises(ValueError, match="spacing"):
+        metrics.steep_turns([[0, 0], [1, 0], [2, 1]], 30, spacing=0.0)
 
 
 def test_safety_score_definition():
@@ -42,7 +79,7 @@ def test_bad_paths_raise(path, message):
 
 def test_bad_threshold_raises():
     with pytest.raises(ValueError, match="threshold_deg"):
-        metrics.steep_turns([[0, 0], [1, 0], [2, 1]], 200)
+        metrics.steep_turns([[0, 0], [1, 0], [2, 1]], 200, spacing=1.0)
 
 
 # A circle far from the walls, for the clearance measures along a path.

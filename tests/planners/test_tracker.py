@@ -47,7 +47,7 @@ def test_the_protective_stop_sees_only_what_the_lrf_sees():
 def test_resample_keeps_two_metre_subgoal_paths():
     p = np.array([[0, 0], [2, 0], [2, 2], [4, 2]], float)
     np.testing.assert_allclose(resample(p, 2.0), p)
-    assert steep_turns(p, 30, spacing=2.0) == steep_turns(p, 30) == 2
+    assert steep_turns(p, 30, spacing=2.0) == 2  # the two right angles, at the 2 m points
 
 
 def test_bad_plan_raises():

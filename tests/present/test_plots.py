@@ -108,8 +108,10 @@ def test_boxplots_label_n_per_box_off_the_data():
 def test_threshold_curve_marks_the_threshold_and_the_paper():
     fig, ax = plt.subplots()
     zigzag = np.array([[0, 0], [2, 0], [2, 2], [4, 2]])
-    plots.threshold_curve(ax, {"AHP_dist": zigzag}, paper={"AHP_dist": 15, "APF": 46})
+    plots.threshold_curve(ax, {"AHP_dist": zigzag}, 2.0, paper={"AHP_dist": 15, "APF": 46})
     labels = [line.get_label() for line in ax.lines]
+    curve = ax.lines[labels.index("AHP_dist")]  # the tables' count at every threshold: 2 right angles
+    assert list(curve.get_ydata()) == [2] * 17 + [0] and list(curve.get_xdata()) == list(range(5, 91, 5))
     key = "AHP_dist, paper (no threshold stated)"
     assert key in labels and not any(label.startswith("APF") for label in labels)
     line = ax.lines[labels.index(key)]  # a level across the axis, not a point at our threshold
