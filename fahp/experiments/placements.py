@@ -7,8 +7,10 @@ interquartile range of each measure; :func:`claims` checks each claim of
 Sections 6.1-6.3 (:data:`CLAIMS`) on every placement and reports the fraction
 where it holds, with a 95 % interval. A claim holds on a placement only if
 every run it names reached and the inequality holds (by more than
-``min_difference``; :data:`LENGTH_TIE` makes differences up to 1 cm ties); a
-placement where one did not reach counts as not holding and stays in ``n``.
+``min_difference``; :data:`LENGTH_TIE` makes differences up to 1 cm ties). A
+miss is not a loss of the property: :func:`claims` gives the fraction among the
+placements where every named run reached (the verdict) beside the unconditional
+one, and :func:`reach_rows` compares how often the runs of each pair reach.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from . import metrics
 from .parallel import ordered_map
 
 __all__ = ["MEASURES", "SAFETY_MEASURE", "SAFER_LARGER", "JUDGEABLE", "LENGTH_TIE", "PAPER_METHODS", "Claim", "CLAIMS", "CI_SEED", "run_placements",
-           "summarise", "claim_verdicts", "holds_interval", "claims"]
+           "summarise", "claim_verdicts", "holds_interval", "claims", "reach_rows", "CLAIM_COLUMNS"]
 
 #: Columns of :func:`run_placements` summarised by :func:`summarise`; units in the name.
 MEASURES = ("distance_m", "safety_score", "min_clearance_m", "mean_clearance_m", "near_fraction", "steep_turns")
@@ -279,6 +281,37 @@ def holds_interval(verdicts, confidence: float = 0.95, seed: int = CI_SEED, grou
     return float(res.confidence_interval.low), float(res.confidence_interval.high)
 
 
+#: Columns of :func:`claims` (and of data/results/claims.csv).
+CLAIM_COLUMNS = ("world", "claim", "measure", "n", "n_both_reached", "subject_reached", "others_reached",
+                 "holds_among_reached", "ci_low_reached", "ci_high_reached",
+                 "holds_fraction", "ci_low", "ci_high", "n_unreached", "n_distinct", "judgeable")
+
+
+def _difference_interval(d, groups, confidence: float, seed: int = CI_SEED) -> tuple[float, float]:
+    """95 % interval of the mean of paired differences ``d`` in {-1, 0, 1}: a cluster bootstrap over
+    ``groups`` (as :func:`holds_interval`); when every difference is the same, that value widened by the
+    Wilson bound of "0 of the groups" on each side (no resample can move it, a finite sample can)."""
+    d = np.asarray(d, dtype=float)
+    labels, inverse = np.unique(np.asarray(groups), return_inverse=True)
+    n = len(labels)
+    total, size = np.bincount(inverse, weights=d, minlength=n), np.bincount(inverse, minlength=n)
+    if n > 1 and np.ptp(d) > 0:
+        pick = np.random.default_rng(seed).integers(0, n, (9999, n))
+        boot = total[pick].sum(axis=1) / size[pick].sum(axis=1)
+        a = (1 - confidence) / 2
+        return float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))
+    w = holds_interval(np.zeros(n), confidence)[1]
+    return float(max(-1.0, d.mean() - w)), float(min(1.0, d.mean() + w))
+
+
+def _outcome_groups(g: pd.DataFrame, names) -> pd.Series:
+    """Per seed, a label of the named runs' outcomes (status, distance and clearance to the mm)."""
+    named = g[g["method"].isin(names)]
+    key = named.assign(d=named["distance_m"].round(3), c=named["min_clearance_m"].round(3)).pivot(
+        index="seed", columns="method", values=["status", "d", "c"])
+    return key.astype(str).agg("|".join, axis=1)
+
+
 def claims(df: pd.DataFrame, claim_list: Iterable[Claim] = CLAIMS, safety: str = SAFETY_MEASURE,
            confidence: float = 0.95, min_difference: Mapping[str, float] | None = None) -> pd.DataFrame:
     """Each claim as the fraction of placements where it holds, per world, with its interval.
@@ -299,12 +332,18 @@ def claims(df: pd.DataFrame, claim_list: Iterable[Claim] = CLAIMS, safety: str =
     Returns
     -------
     DataFrame
-        Columns ``world, claim, measure, holds_fraction, ci_low, ci_high, n, n_unreached,
-        n_distinct, judgeable``: ``n`` placements, of which ``n_unreached`` count as not
-        holding because a run the claim names did not reach; ``n_distinct`` distinct
-        outcomes of the named runs (placements whose runs ended alike, to the millimetre
-        and the status, are one trial: the interval is the one of these, not of ``n``);
-        ``judgeable`` False when more than :data:`JUDGEABLE` of the placements are unreached.
+        Columns :data:`CLAIM_COLUMNS`, a row per world and claim: ``n`` placements;
+        ``n_both_reached`` of them where every run the claim names reached (``n_unreached`` the
+        others), ``subject_reached`` where its subject did, ``others_reached`` where every other
+        named run did; ``holds_among_reached`` the fraction of the ``n_both_reached`` where the
+        property holds, with its interval ``ci_low_reached``, ``ci_high_reached`` (the verdict: a
+        run that did not reach says nothing of the property; NaN if none reached), and
+        ``holds_fraction``, ``ci_low``, ``ci_high`` the same over all ``n``, a miss counting as
+        not holding (judging only where both reached is itself a selection: both are shown).
+        ``n_distinct``: distinct outcomes of the named runs (placements whose runs ended
+        alike, to the millimetre and the status, are one trial: the intervals are cluster
+        bootstraps over these, not over ``n``); ``judgeable`` False when more than
+        :data:`JUDGEABLE` of the placements are unreached.
     """
     _check_columns(df, ("world",))
     rows = []
@@ -312,15 +351,57 @@ def claims(df: pd.DataFrame, claim_list: Iterable[Claim] = CLAIMS, safety: str =
         for c in claim_list:
             v = claim_verdicts(g, c, safety, min_difference)
             names = [c.subject, *c.others]
-            named = g[g["method"].isin(names)]
-            ok = named.groupby("seed")["reached"].all()
-            key = named.assign(d=named["distance_m"].round(3), c=named["min_clearance_m"].round(3)).pivot(
-                index="seed", columns="method", values=["status", "d", "c"])
-            group = key.astype(str).agg("|".join, axis=1).reindex(v.index)
+            reached = g[g["method"].isin(names)].pivot(index="seed", columns="method", values="reached")
+            reached = reached.reindex(v.index).astype(float).fillna(0).astype(bool)
+            ok = reached[names].all(axis=1)
+            group = _outcome_groups(g, names).reindex(v.index)
             lo, hi = holds_interval(v.to_numpy(), confidence, groups=group.to_numpy())
+            among = v[ok]
+            lo_r, hi_r = holds_interval(among.to_numpy(), confidence, groups=group[ok].to_numpy())
             rows.append({"world": world, "claim": c.claim, "measure": safety if c.measure == "safety" else c.measure,
-                         "holds_fraction": float(v.mean()), "ci_low": lo, "ci_high": hi, "n": int(v.size),
+                         "n": int(v.size), "n_both_reached": int(ok.sum()),
+                         "subject_reached": int(reached[c.subject].sum()),
+                         "others_reached": int(reached[list(c.others)].all(axis=1).sum()),
+                         "holds_among_reached": float(among.mean()) if len(among) else float("nan"),
+                         "ci_low_reached": lo_r, "ci_high_reached": hi_r,
+                         "holds_fraction": float(v.mean()), "ci_low": lo, "ci_high": hi,
                          "n_unreached": int((~ok).sum()), "n_distinct": int(group.nunique()),
                          "judgeable": bool((~ok).sum() <= JUDGEABLE * v.size)})
-    return pd.DataFrame(rows, columns=["world", "claim", "measure", "holds_fraction", "ci_low", "ci_high", "n",
-                                       "n_unreached", "n_distinct", "judgeable"])
+    return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
+
+
+def reach_rows(df: pd.DataFrame, claim_list: Iterable[Claim] = CLAIMS, confidence: float = 0.95) -> pd.DataFrame:
+    """How often each pair of a pairwise claim reaches: "``subject`` reaches more often than ``other``".
+
+    On each placement the paired difference ``reached(subject) - reached(other)`` (1, 0 or -1); its mean
+    is the difference of the two reach rates, with a cluster-bootstrap interval over the placements'
+    distinct outcomes (:func:`claims`). The paper reports every run reaching (a difference of 0).
+
+    Returns
+    -------
+    DataFrame
+        Columns ``world, claim, subject, other, n, subject_reached, other_reached, subject_only,
+        other_only, difference, ci_low, ci_high``, a row per world and pair, in the order of ``claim_list``
+        (five-way claims, which have no pair, are left out; a pair is listed once).
+    """
+    _check_columns(df, ("world", "seed", "method", "reached"))
+    pairs = []
+    for c in claim_list:
+        if len(c.others) == 1 and {c.subject, c.others[0]} not in [set(p) for p in pairs]:
+            pairs.append((c.subject, c.others[0]))
+    rows = []
+    for world, g in df.groupby("world", sort=False):
+        reached = g.pivot(index="seed", columns="method", values="reached").astype(float).fillna(0).astype(bool)
+        for s, o in pairs:
+            missing = [m for m in (s, o) if m not in reached.columns]
+            if missing:
+                raise ValueError(f"reach comparison needs methods {missing}, absent from the table")
+            d = reached[s].astype(int) - reached[o].astype(int)
+            lo, hi = _difference_interval(d.to_numpy(), _outcome_groups(g, [s, o]).reindex(d.index).to_numpy(),
+                                          confidence)
+            rows.append({"world": world, "claim": f"{s} reaches more often than {o}", "subject": s, "other": o,
+                         "n": int(d.size), "subject_reached": int(reached[s].sum()), "other_reached": int(reached[o].sum()),
+                         "subject_only": int((d > 0).sum()), "other_only": int((d < 0).sum()),
+                         "difference": float(d.mean()), "ci_low": lo, "ci_high": hi})
+    return pd.DataFrame(rows, columns=["world", "claim", "subject", "other", "n", "subject_reached", "other_reached",
+                                       "subject_only", "other_only", "difference", "ci_low", "ci_high"])

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import matplotlib as mpl
 import numpy as np
+import pandas as pd
 
 from .. import paths
 
@@ -581,8 +582,12 @@ def summary(fig, w, runs: dict, ours, paper, placements=None):
     placements : DataFrame, optional
         One row per method x placement with ``method`` and ``ideal_<metric>``
         or ``<metric>`` columns (data/results/table8_placements.csv, once it
-        exists): each bar gets the interquartile range over placements and
-        the median as a dot.
+        exists): each bar gets the interquartile range over the placements
+        that reached (a ``reached`` column; every row if there is none) and the
+        median as a dot, and each method's label says how many reached.
+
+    A placement-0 run that did not reach (``ideal_status`` of ``ours``) is drawn hatched, its
+    value followed by its status: it is not a Table 8 value of a run that arrived.
 
     Returns
     -------
@@ -594,12 +599,26 @@ def summary(fig, w, runs: dict, ours, paper, placements=None):
     axes = {}
     y = np.arange(len(methods))
     interval = None  # the legend handle of the placements' median and IQR, once one is drawn
+    status = (ours["ideal_status"].reindex(methods).fillna("reached") if "ideal_status" in ours
+              else pd.Series("reached", index=methods))
+    missed = (status != "reached").to_numpy()
+    ticks = list(methods)
+    if placements is not None:
+        ok = placements["reached"].astype(bool) if "reached" in placements else pd.Series(True, index=placements.index)
+        count = ok.groupby(placements["method"]).agg(["sum", "size"]).reindex(methods)
+        ticks = [f"{m} ({int(c['sum'])}/{int(c['size'])})" if not pd.isna(c["size"]) else m
+                 for m, (_, c) in zip(methods, count.iterrows())]
+        placements = placements[ok]
     for k, (col, label) in enumerate(SUMMARY_METRICS):
         ax = fig.add_subplot(gs[k, 0])
         p = paper.reindex(methods)[col].to_numpy(dtype=float)
         o = ours.reindex(methods)[f"ideal_{col}"].to_numpy(dtype=float)
         ax.barh(y - 0.2, np.nan_to_num(p), height=0.38, color="0.75")
-        ax.barh(y + 0.2, np.nan_to_num(o), height=0.38, color=[COLORS.get(m, "C0") for m in methods])
+        colors = [COLORS.get(m, "C0") for m in methods]
+        bars = ax.barh(y + 0.2, np.nan_to_num(o), height=0.38, color=colors)
+        for bar, c, miss in zip(bars, colors, missed):
+            if miss:  # a run that did not reach: its outline and a hatch, not a filled bar
+                bar.set(facecolor="white", edgecolor=c, hatch="/////", linewidth=0.8)
         hi = o.copy()  # ours is labelled beyond its bar and its interquartile range, whichever ends later
         iqr = None
         if placements is not None:
@@ -608,14 +627,15 @@ def summary(fig, w, runs: dict, ours, paper, placements=None):
                 q = placements.groupby("method")[src].quantile([0.25, 0.5, 0.75]).unstack().reindex(methods)
                 iqr = ax.errorbar(q[0.5], y + 0.2, xerr=[q[0.5] - q[0.25], q[0.75] - q[0.5]], fmt="o", ms=2.5,
                                   color="k", elinewidth=0.8, capsize=1.5,
-                                  label="ours: median and IQR over the placements")
+                                  label="ours: median and IQR over the placements that reached (count by the name)")
                 hi = np.fmax(hi, q[0.75].to_numpy(dtype=float))
                 interval = iqr
-        for off, vals, at, fmt, c in ((-0.2, p, p, "{:g}", "0.35"), (0.2, o, hi, "{:.4g}", "k")):
-            for yy, v, x in zip(y + off, vals, at):
-                ax.annotate("n/a" if np.isnan(v) else fmt.format(v), (0 if np.isnan(x) else x, yy), xytext=(3, 0),
+        for off, vals, at, fmt, c, st in ((-0.2, p, p, "{:g}", "0.35", [""] * len(methods)),
+                                          (0.2, o, hi, "{:.4g}", "k", [f" ({s})" if s != "reached" else "" for s in status])):
+            for yy, v, x, note in zip(y + off, vals, at, st):
+                ax.annotate("n/a" if np.isnan(v) else fmt.format(v) + note, (0 if np.isnan(x) else x, yy), xytext=(3, 0),
                             textcoords="offset points", va="center", fontsize=5.5, color=c)
-        ax.set_yticks(y, methods)
+        ax.set_yticks(y, ticks)
         ax.invert_yaxis()
         ax.set_xlabel(label)
         ax.margins(x=0.2)
@@ -627,9 +647,14 @@ def summary(fig, w, runs: dict, ours, paper, placements=None):
     ax.set_title("the runs in the factory")
     axz = fig.add_subplot(gs[:, 2])
     zoom(axz, ax, w, runs)
-    axz.set_title("zoom where they differ")
+    axz.set_title("where they differ")
     axz.set_ylabel("")
     extra = [interval] if interval is not None else []
+    if missed.any():
+        from matplotlib.patches import Patch
+
+        extra.append(Patch(facecolor="white", edgecolor="0.3", hatch="/////", lw=0.8,
+                                       label="placement 0 did not reach (its status after the value)"))
     fig.legend(handles=ax.get_legend_handles_labels()[0] + world_key(("station", "person", "box")) + extra,
                loc="outside lower right", ncol=4, fontsize=6)
     axes["paths"], axes["zoom"] = ax, axz

@@ -197,11 +197,14 @@ VERDICT_RULES = (
     "≈ if ≤ 0.1, ✗ beyond. A ranking: ✓ if rank 1 agrees at every d, ≈ at more than half of them, ✗ "
     "otherwise, counting only agreements that no choice made them (not those forced by the fitted target "
     "bearing, nor those the O2 reading was chosen to give). A Table 8 row: ours is the median over "
-    "the 30 placements of the factory with its interquartile range (seed 0 in brackets); ✓ if every paper "
-    "value lies in its method's range, ≈ if every one is within 25 % of the median, ✗ otherwise. A claim: the "
-    "fraction of 30 placements where it holds, with its 95 % interval over the distinct outcomes; ✓ if the "
-    "interval lies above 0.5 on both halls, ✗ if below 0.5 on both, ≈ otherwise, n/a on a hall where its runs "
-    "mostly did not reach (judged on the other alone).")
+    "the factory's placements where the method reached (how many of 30 after it) with its interquartile "
+    "range, seed 0 in brackets with its status if it did not reach; ✓ if every paper value lies in its "
+    "method's range, ≈ if every one is within 25 % of the median, ✗ otherwise. A claim: the fraction of the "
+    "placements where every run it names reached on which it holds, with its 95 % interval over the distinct "
+    "outcomes (the fraction of all 30, a miss counting as not holding, after it); ✓ if the interval lies above "
+    "0.5 on both halls, ✗ if below 0.5 on both, ≈ otherwise, n/a on a hall where its runs mostly did not "
+    "reach (judged on the other alone). How often the runs of a pair reach is its own row: the reach counts "
+    "and the paired difference of the rates with its interval (no symbol: the paper reports no miss).")
 
 
 def _weights_verdict(diff: float) -> str:
@@ -240,6 +243,7 @@ def verdict_markdown() -> str:
     runs = pd.read_csv(res / "table8_placements.csv")
     seed0 = pd.read_csv(res / "table8.csv", index_col="method")
     fac = runs[(runs.world == "factory") & runs.reached]
+    total = runs[runs.world == "factory"].groupby("method").size()
     for col, label in (("distance_m", "distance [m]"), ("steep_turns", "steep turns"), ("safety_score", "safety score")):
         cells, inside, near = [], [], []
         for m in p8.index:
@@ -247,8 +251,9 @@ def verdict_markdown() -> str:
             if not len(v) or pd.isna(p8.loc[m, col]):
                 continue
             q1, med, q3 = v.quantile([0.25, 0.5, 0.75])
-            s0 = seed0.loc[m, f"ideal_{col}"]
-            cells.append(f"{m} {med:.4g} [{q1:.4g}, {q3:.4g}] ({s0:.4g})")
+            s0, st0 = seed0.loc[m, f"ideal_{col}"], seed0.loc[m, "ideal_status"]
+            cells.append(f"{m} {med:.4g} [{q1:.4g}, {q3:.4g}] over {len(v)}/{total[m]} "
+                         f"({s0:.4g}{'' if st0 == 'reached' else ', ' + st0})")
             inside.append(q1 <= p8.loc[m, col] <= q3)
             near.append(abs(p8.loc[m, col] - med) <= 0.25 * abs(med))
         mark = "✓" if all(inside) else ("≈" if all(near) else "✗")
@@ -264,27 +269,36 @@ def verdict_markdown() -> str:
     out.append(f"| collisions (`table8_placements.csv`) | none reported | {int(runs.collision.sum())} in "
                f"{len(runs)} runs | | 07 |")
     cl = pd.read_csv(res / "claims.csv")
+    hall = lambda w: "factory" if w == "factory" else "cluttered"  # noqa: E731
     for claim in [c.claim for c in placements.CLAIMS]:
         g = cl[cl.claim == claim].set_index("world")
         judged = g[g.judgeable.astype(bool)]
-        text = "; ".join(f"{'factory' if w == 'factory' else 'cluttered'} "
-                         + (f"{r.holds_fraction:.2f} [{r.ci_low:.2f}, {r.ci_high:.2f}], {r.n_distinct} distinct"
-                            if bool(r.judgeable) else f"n/a ({int(r.n_unreached)}/{int(r.n)} placements with a run that did not reach)")
+        text = "; ".join(f"{hall(w)} "
+                         + (f"{r.holds_among_reached:.2f} [{r.ci_low_reached:.2f}, {r.ci_high_reached:.2f}] of "
+                            f"{int(r.n_both_reached)} both reached (of all {int(r.n)}: {r.holds_fraction:.2f})"
+                            if bool(r.judgeable) else
+                            f"n/a (every named run reached on {int(r.n_both_reached)}/{int(r.n)} placements)")
                          for w, r in g.iterrows())
         if judged.empty:
             mark = "n/a"
-        elif (judged.ci_low > 0.5).all():
+        elif (judged.ci_low_reached > 0.5).all():
             mark = "✓"
-        elif (judged.ci_high < 0.5).all():
+        elif (judged.ci_high_reached < 0.5).all():
             mark = "✗"
         else:
             mark = "≈"
         out.append(f"| claim: {claim} ({g.measure.iloc[0]}) | holds | {text} | {mark} | 07 |")
+    reach = pd.read_csv(res / "reach.csv")
+    for claim, g in reach.groupby("claim", sort=False):
+        text = "; ".join(f"{hall(r.world)} {int(r.subject_reached)} against {int(r.other_reached)} of {int(r.n)}, "
+                         f"difference {r.difference:.2f} [{r.ci_low:.2f}, {r.ci_high:.2f}]" for r in g.itertuples())
+        out.append(f"| reach: {claim} (`reach.csv`) | both reach | {text} | | 07 |")
     return "\n".join(out)
 
 
 #: The result files :func:`verdict_markdown` reads (in ``data/results``).
-VERDICT_INPUTS = ("table5.csv", "table6.csv", "table7.csv", "table8.csv", "table8_placements.csv", "claims.csv")
+VERDICT_INPUTS = ("table5.csv", "table6.csv", "table7.csv", "table8.csv", "table8_placements.csv", "claims.csv",
+                  "reach.csv")
 
 #: The lines between which the README holds :func:`verdict_markdown`'s rows.
 README_MARKERS = ("<!-- verdict rows: generated by python -m fahp reproduce -->", "<!-- end of generated rows -->")

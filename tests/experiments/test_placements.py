@@ -65,6 +65,55 @@ def test_unreached_runs_count_as_not_holding_and_stay_in_n():
     assert c.loc["FAHP_dist travels shortest", "holds_fraction"] == pytest.approx(1 / 3)
 
 
+def test_a_miss_is_not_a_lost_property():
+    # Seed 0: AHP_safety misses. Among the two placements where both reached (seeds 1, 2) AHP_safety is
+    # safer on seed 2 only; over all three the miss counts against it.
+    t = _table(HAND, reached={(0, "AHP_safety"): False})
+    c = placements.claims(t).set_index("claim")
+    row = c.loc["AHP_safety is safer than AHP_dist"]
+    assert row["n_both_reached"] == 2 and row["subject_reached"] == 2 and row["others_reached"] == 3
+    assert row["holds_among_reached"] == pytest.approx(1 / 2)
+    assert row["holds_fraction"] == pytest.approx(1 / 3)
+    assert row["ci_low_reached"] <= 0.5 <= row["ci_high_reached"]
+    # Where nobody's run is missing, the two fractions are one.
+    full = c.loc["FAHP_dist travels shorter than AHP_dist"]
+    assert full["n_both_reached"] == 3 and full["holds_among_reached"] == full["holds_fraction"] == 1.0
+    assert (full["ci_low_reached"], full["ci_high_reached"]) == (full["ci_low"], full["ci_high"])
+    # No placement where every named run reached: the fraction among them is undefined, not 0.
+    none = placements.claims(_table(HAND, reached={(s, "APF"): False for s in range(3)})).set_index("claim")
+    assert none.loc["FAHP_dist travels shortest", "n_both_reached"] == 0
+    assert np.isnan(none.loc["FAHP_dist travels shortest", "holds_among_reached"])
+
+
+def test_reach_rows_compare_how_often_a_pair_reaches():
+    t = _table(HAND, reached={(0, "AHP_safety"): False, (1, "AHP_safety"): False, (2, "AHP_dist"): False})
+    r = placements.reach_rows(t).set_index("claim")
+    # one row per unordered pair of the pairwise claims, in the claims' order
+    assert list(r.index) == ["AHP_dist reaches more often than AHP_safety", "FAHP_dist reaches more often than FAHP_safety",
+                             "FAHP_dist reaches more often than AHP_dist", "FAHP_safety reaches more often than AHP_safety"]
+    row = r.loc["AHP_dist reaches more often than AHP_safety"]
+    assert (row.subject_reached, row.other_reached, row.subject_only, row.other_only) == (2, 1, 2, 1)
+    assert row.difference == pytest.approx(1 / 3) and row.ci_low <= 1 / 3 <= row.ci_high
+    same = r.loc["FAHP_dist reaches more often than FAHP_safety"]  # both always reach: 0, widened by Wilson
+    lo, hi = placements.holds_interval(np.zeros(3))
+    assert same.difference == 0 and (same.ci_low, same.ci_high) == pytest.approx((-hi, hi))
+    with pytest.raises(ValueError, match="AHP_safety"):
+        placements.reach_rows(t[t.method != "AHP_safety"])
+
+
+def test_committed_claims_judge_where_both_reached():
+    cl = pd.read_csv(paths.RESULTS / "claims.csv")
+    runs = pd.read_csv(paths.RESULTS / "table8_placements.csv")
+    row = cl[(cl.world == "factory") & (cl.claim == "FAHP_safety is safer than FAHP_dist")].iloc[0]
+    ok = runs[runs.world == "factory"].pivot(index="seed", columns="method", values="reached")
+    both = ok["FAHP_safety"] & ok["FAHP_dist"]
+    assert row.n_both_reached == both.sum() == row.n - row.n_unreached
+    assert row.subject_reached == ok["FAHP_safety"].sum() and row.others_reached == ok["FAHP_dist"].sum()
+    reach = pd.read_csv(paths.RESULTS / "reach.csv")
+    pair = reach[(reach.world == "factory") & (reach.subject == "FAHP_dist") & (reach.other == "FAHP_safety")].iloc[0]
+    assert pair.difference == pytest.approx((ok["FAHP_dist"].astype(int) - ok["FAHP_safety"].astype(int)).mean(), abs=1e-6)
+
+
 def test_safety_measure_can_be_switched():
     t = _table(HAND)
     t.loc[t.method == "AHP_dist", "safety_score"] = 99.0
@@ -96,8 +145,7 @@ def test_claims_recomputed_from_a_csv(tmp_path):
     by_hand = (others.lt(wide["FAHP_safety"], axis=0).all(axis=1) & back.groupby("seed")["reached"].all()).mean()
     assert c.loc["FAHP_safety is safest", "holds_fraction"] == pytest.approx(by_hand) == pytest.approx(2 / 3)
     assert c.loc["FAHP_dist travels shorter than AHP_dist", "holds_fraction"] == 1.0
-    assert list(c.columns) == ["world", "measure", "holds_fraction", "ci_low", "ci_high", "n", "n_unreached",
-                               "n_distinct", "judgeable"]
+    assert list(c.columns) == [k for k in placements.CLAIM_COLUMNS if k != "claim"]
 
 
 def test_wilson_interval_for_all_equal_verdicts():

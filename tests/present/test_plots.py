@@ -128,10 +128,34 @@ def test_summary_draws_every_metric_and_takes_placements():
     axes = plots.summary(fig, SMALL, {"AHP_dist": run([[6, 18], [6, 2]])}, ours, paper, placements)
     assert set(axes) == {"distance_m", "safety_score", "steep_turns", "paths", "zoom"}
     labels = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
-    assert "ours: median and IQR over the placements" in labels  # one key for the interval, off the bars
+    assert "ours: median and IQR over the placements that reached (count by the name)" in labels  # off the bars
     assert all(axes[k].get_legend() is None for k in ("distance_m", "safety_score", "steep_turns"))
     (dot,) = [c for c in axes["distance_m"].containers if hasattr(c, "has_xerr")]
     assert dot.lines[0].get_xdata().tolist() == [10.0]  # the median of 9, 10, 12
+    assert [t.get_text() for t in axes["distance_m"].get_yticklabels()] == ["AHP_dist (3/3)"]
+    assert not any("did not reach" in label for label in labels)
+
+
+def test_summary_marks_a_run_that_did_not_reach():
+    ours = pd.DataFrame({"ideal_distance_m": [10.0, 30.0], "ideal_safety_score": [90.0, 99.0],
+                         "ideal_steep_turns": [2, 9], "ideal_status": ["reached", "max_steps"]},
+                        index=pd.Index(["AHP_dist", "FAHP_safety"], name="method"))
+    paper = pd.DataFrame({"distance_m": [11.0, 12.0], "safety_score": [80.0, 98.0], "steep_turns": [3, 4]},
+                         index=pd.Index(["AHP_dist", "FAHP_safety"], name="method"))
+    # FAHP_safety reached on one placement of three: its median is over that one (8 m), not the 50 m misses.
+    placements = pd.DataFrame({"method": ["AHP_dist"] * 3 + ["FAHP_safety"] * 3, "distance_m": [9, 10, 12, 8, 50, 50.0],
+                               "reached": [True] * 4 + [False] * 2})
+    fig = plt.figure()
+    axes = plots.summary(fig, SMALL, {"AHP_dist": run([[6, 18], [6, 2]])}, ours, paper, placements)
+    ax = axes["distance_m"]
+    ours_bars = [p for p in ax.patches if abs(p.get_height() - 0.38) < 1e-9 and p.get_y() > 0][-2:]
+    assert [p.get_hatch() for p in ours_bars] == [None, "/////"]
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["AHP_dist (3/3)", "FAHP_safety (1/3)"]
+    assert "30 (max_steps)" in [t.get_text() for t in ax.texts]
+    (dot,) = [c for c in ax.containers if hasattr(c, "has_xerr")]
+    assert dot.lines[0].get_xdata().tolist() == [10.0, 8.0]
+    labels = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+    assert "placement 0 did not reach (its status after the value)" in labels
 
 
 def test_savefig_writes_the_same_bytes_twice(tmp_path, monkeypatch):
