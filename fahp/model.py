@@ -23,12 +23,15 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["ROTATION", "COST_RULE", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
+__all__ = ["ROTATION", "COST_RULE", "O1", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
            "GOAL_TOLERANCE", "MARGIN", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
            "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG"]
 
 ROTATION = "turn"
 COST_RULE = "epsilon"
+#: What O1 of the paper's planners measures (:data:`fahp.planners.subgoal.O1_READINGS`): Eq. 14, the
+#: distance from the candidate to the target.
+O1 = "distance"
 EQUAL = "both"
 DIAGONAL = "crisp"  #: Eq. 19's (1, 1, 1) diagonal
 INVERSE = "chang"  #: Chang's fuzzy inverse of Eq. 20's grand total, (1/u, 1/m, 1/l)

@@ -153,7 +153,7 @@ class Planner:
     max_steps: int = 400
     feasibility: str = "sensed"
     margin: float = 0.0
-    o1: str = "distance"
+    o1: str = model.O1
     o3: str = "margin"
     weights: np.ndarray = field(init=False, repr=False, compare=False)
     consistency: ahp.Consistency | None = field(init=False, repr=False, compare=False)
