@@ -63,3 +63,12 @@ def test_reading_runs_are_notebook_07s_runs():
 def test_bad_processes_exit_2(capsys):
     assert T.main(["--processes", "0"]) == 2
     assert capsys.readouterr().err.strip() == "error: --processes must be >= 1"
+def test_the_committed_search_ranks_by_its_score():
+    t = pd.read_csv(T.CSV)
+    assert len(t) == 16 and list(t["rank"]) == list(range(1, 17))
+    assert (np.diff(t.score) <= 1e-12).all()
+    parts = sum(T.SCORE_WEIGHTS[k] * t[k] for k in T.SCORE_WEIGHTS)
+    np.testing.assert_allclose(t.score, parts, atol=1e-6)
+    assert t.model.sum() == 1
+
+
