@@ -138,21 +138,20 @@ def score(runs: pd.DataFrame, paper8: pd.DataFrame, t5: tuple[int, int]) -> dict
 def search(paper8: pd.DataFrame, paper5: pd.DataFrame, grid=GRID, seeds=SEEDS, processes: int = 1,
            progress=None) -> pd.DataFrame:
     """Every reading of ``grid``, scored (:func:`score`), best first (ties: the model's reading, then
-    the grid's order). One row per reading: its options, ``model`` (True for the model's), the
-    features, ``score``, ``rank`` and per planner its reach count and medians."""
+    the grid's order). One row per reading: its options, ``rank``, the features, ``score`` and per
+    planner its reach count and medians. Which row is the model is not recorded: the table is the
+    same whichever of the tied readings the model is."""
     rows = []
-    current = {"cost": model.COST_RULE, "o1": model.O1, "rotation": model.ROTATION}
     todo = readings(grid)
     for k, reading in enumerate(todo):
         runs = reading_runs(reading, seeds, processes)
-        rows.append({**reading, "model": reading == {key: current[key] for key in reading},
-                     **score(runs, paper8, table5_agreements(reading, paper5))})
+        rows.append({**reading, **score(runs, paper8, table5_agreements(reading, paper5))})
         if progress is not None:
             progress(k + 1, len(todo))
     t = pd.DataFrame(rows)
     t["order"] = range(len(t))
     t = t.sort_values(["score", "order"], ascending=[False, True], kind="stable").drop(columns="order")
-    t.insert(len(grid) + 1, "rank", range(1, len(t) + 1))
+    t.insert(len(grid), "rank", range(1, len(t) + 1))
     return t.reset_index(drop=True)
 
 
@@ -170,7 +169,7 @@ def main(argv=None) -> int:
     t = search(paper8, paper5, processes=args.processes,
                progress=lambda k, n: print(f"{k}/{n} readings", file=sys.stderr, flush=True))
     t.to_csv(args.out, index=False, float_format="%.6f")
-    print(t[["cost", "o1", "rotation", "model", "rank", "score", "reach", "distance", "safety_order", "table5"]]
+    print(t[["cost", "o1", "rotation", "rank", "score", "reach", "distance", "safety_order", "table5"]]
           .to_string(index=False))
     return 0
 

@@ -69,6 +69,7 @@ def test_the_committed_search_ranks_by_its_score():
     assert (np.diff(t.score) <= 1e-12).all()
     parts = sum(T.SCORE_WEIGHTS[k] * t[k] for k in T.SCORE_WEIGHTS)
     np.testing.assert_allclose(t.score, parts, atol=1e-6)
-    assert t.model.sum() == 1
+    # the model is the first (the tie-break ranks the model first among equals, then the grid's order)
+    assert t.loc[0, ["cost", "o1", "rotation"]].tolist() == [model.COST_RULE, model.O1, model.ROTATION]
 
 
