@@ -414,6 +414,20 @@ def threshold_curve(ax, results: dict, spacing: float, thresholds=None, used=Non
     return ax
 
 
+def onset_gaps(ax, ds, gaps: dict, bracket=None):
+    """The gap ``l_best - u_j`` between two synthetic extents against ``d``, one curve per normalisation
+    (``{label: gaps}``, :func:`fahp.experiments.readings.overlap_gaps`); above 0 the extents are disjoint
+    and the objective's weight is 0. ``bracket`` ``(d0, d1)``: the paper's implied onset, shaded."""
+    if bracket is not None:
+        ax.axvspan(*bracket, color="0.85", lw=0, label="paper: onset between these d")
+    for k, (label, g) in enumerate(gaps.items()):
+        ax.plot(ds, g, color=f"C{k}", ls=("-", "--", "-.", ":")[k % 4], label=label)
+    ax.axhline(0, color="0.3", lw=0.7)
+    ax.set_xlabel("fuzzification factor $d$ [-]")
+    ax.set_ylabel("$l_{best} - u_j$ [-]")
+    return ax
+
+
 def lrf_frame(ax, pose, sensor_range: float, beam_angle=None):
     """Annotate the robot's frame as in the paper's Figure 2: ``(x_r, y_r)``, ``theta_r`` and ``r_s``.
 
