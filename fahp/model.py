@@ -2,10 +2,9 @@
 
 The notebooks, the CLI, the planners and the experiments read these names;
 nothing else picks a reading. Each is argued where its alternatives are shown:
-:data:`ROTATION`, O2 (Eq. 16) as the turn to face the candidate (notebook 04);
-:data:`COST_RULE` and :func:`cost_epsilon`, a cost entering Eq. 6 as
-``1 / (v + eps)`` with ``eps`` the resolution the robot's body gives it
-(notebook 04); :data:`EQUAL`, an equal-importance judgement fuzzified
+:data:`ROTATION`, :data:`O1` and :data:`COST_RULE`, what O2 (Eq. 16) and O1 (Eq. 14)
+measure and how a cost enters Eq. 6, fitted to the paper's Table 8 by a declared score
+(notebook 04), with :func:`cost_epsilon`, the resolution the robot's body gives a cost; :data:`EQUAL`, an equal-importance judgement fuzzified
 symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 :func:`fahp.decision.fuzzy.d_rule` fixes from the paper's own grid (notebook
 06); how a robot that knows only its scan moves (:func:`candidate_reach`,
@@ -27,11 +26,23 @@ __all__ = ["ROTATION", "COST_RULE", "O1", "EQUAL", "DIAGONAL", "INVERSE", "D_GRI
            "GOAL_TOLERANCE", "MARGIN", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
            "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG"]
 
-ROTATION = "turn"
+#: The reading of the choices the paper leaves open in Eqs. 6, 14 and 16, **fitted to the paper's tables**
+#: (like the three-gap target bearing and the factory's length), selected after outcomes had been seen:
+#: the reading :mod:`fahp.experiments.table8_readings` ranks first by its score, declared before that
+#: search ran (the four sub-goal runs reaching over the factory's 30 placements, their median distances
+#: within 10 % of Table 8, their safety scores ordered as the paper's, Table 5's unforced rank-1
+#: agreements; equal weights). Three readings tied first at 0.708; the search's declared tie-break (the
+#: grid's order) took this one. It is O2 as Eq. 16 prints it (the bearing from the candidate to the target
+#: against the heading), O1 as the distance in excess of the least a move of the cycle's reach can leave
+#: (Eq. 6 compares costs by their ratios; 20 m from the target Eq. 14's distances differ by a few per cent
+#: across the candidates, so the turn decided and a safety-first robot wandered), and a cost entering
+#: Eq. 6 as ``1 / (v + eps)`` (:func:`cost_epsilon`). It loses Table 5's switch to 251, 250, 252, which
+#: the turn reading gave at d = 1.4 and 1.5. Before version 0.2.0 the model was
+#: ``ROTATION = "turn"``, ``O1 = "distance"`` (now options: ``Planner(rotation="turn", o1="distance")``);
+#: ``cost="exp"`` with the turn tied with it (notebook 04).
+ROTATION = "printed"
 COST_RULE = "epsilon"
-#: What O1 of the paper's planners measures (:data:`fahp.planners.subgoal.O1_READINGS`): Eq. 14, the
-#: distance from the candidate to the target.
-O1 = "distance"
+O1 = "excess"
 EQUAL = "both"
 DIAGONAL = "crisp"  #: Eq. 19's (1, 1, 1) diagonal
 INVERSE = "chang"  #: Chang's fuzzy inverse of Eq. 20's grand total, (1/u, 1/m, 1/l)

@@ -141,7 +141,7 @@ def switch_d(table: pd.DataFrame, top) -> float:
 
 
 def model_alternatives(world: World, switch, rotations=ROTATIONS, costs=ahp.COST_RULES, ds=model.D_GRID,
-                       max_steps: int = 400) -> pd.DataFrame:
+                       max_steps: int = 400, o1: str = model.O1) -> pd.DataFrame:
     """The model's alternatives through Table 5 and the factory: O2 reading x cost rule.
 
     For each reading of O2 (Eq. 16) and each rule by which a cost enters Eq. 6,
@@ -160,12 +160,14 @@ def model_alternatives(world: World, switch, rotations=ROTATIONS, costs=ahp.COST
         Fuzzification factors of the sweep (default the paper's 0.5..1.5).
     max_steps : int
         Decisions per navigation run.
+    o1 : str
+        The reading of O1 every row uses (default :data:`fahp.model.O1`).
 
     Returns
     -------
     DataFrame
         One row per (rotation, cost): ``rotation, cost, model`` (True for
-        :data:`fahp.model.ROTATION` and :data:`fahp.model.COST_RULE`),
+        :data:`fahp.model.ROTATION`, :data:`fahp.model.COST_RULE` and :data:`fahp.model.O1`),
         ``switch_d`` (:func:`switch_d`, NaN if the sweep never switches),
         ``reached`` (how many of the four runs reach the target) and, per
         run, ``<run> status`` and ``<run> distance_m`` (path length [m]).
@@ -185,11 +187,11 @@ def model_alternatives(world: World, switch, rotations=ROTATIONS, costs=ahp.COST
     rows = []
     for rotation in rotations:
         for cost in costs:
-            t5 = rank_table(fahp_planners(ahp.RM_DIST, ds, rotation=rotation, cost=cost), k=len(tuple(switch)))
+            t5 = rank_table(fahp_planners(ahp.RM_DIST, ds, rotation=rotation, cost=cost, o1=o1), k=len(tuple(switch)))
             row = {"rotation": rotation, "cost": cost,
-                   "model": rotation == model.ROTATION and cost == model.COST_RULE,
+                   "model": rotation == model.ROTATION and cost == model.COST_RULE and o1 == model.O1,
                    "switch_d": switch_d(t5, switch)}
-            runs = paper_runs(world, max_steps=max_steps, rotation=rotation, cost=cost)
+            runs = paper_runs(world, max_steps=max_steps, rotation=rotation, cost=cost, o1=o1)
             row["reached"] = sum(r.status == "reached" for _, r in runs.values())
             for name, (_, r) in runs.items():
                 row[f"{name} status"] = r.status

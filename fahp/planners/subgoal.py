@@ -58,8 +58,9 @@ O1_READINGS = ("distance", "excess")
 #: Two readings of O2 (Eq. 16). ``"turn"``: the rotation the robot makes to
 #: face the candidate, ``|P_n - theta_r|``. ``"printed"``: Eq. 16 as printed,
 #: the bearing from the candidate to the target minus the heading (atan2,
-#: wrapped, absolute value since it is a cost). Notebook 04 shows that only
-#: ``"turn"`` reproduces Table 5's switch to the straight-ahead alternative.
+#: wrapped, absolute value since it is a cost; the model's, :data:`fahp.model.ROTATION`). Notebook 04
+#: shows that only ``"turn"`` (with Eq. 14's distance) reproduces Table 5's switch to the straight-ahead
+#: alternative, and that the printed reading gives Table 8's pattern.
 ROTATIONS = ("turn", "printed")
 
 
@@ -119,9 +120,9 @@ class Planner:
         :data:`fahp.model.MARGIN`.
     o1 : {"distance", "excess"}
         What O1 measures (:data:`O1_READINGS`): the distance to the target
-        (Eq. 14, default), or its excess over the least a move of the cycle's
+        (Eq. 14), or its excess over the least a move of the cycle's
         reach can leave (a cost whose zero is the candidate straight towards
-        the target, as O2's is the one straight ahead).
+        the target; the default, :data:`fahp.model.O1`).
     o3 : {"margin", "clearance"}
         What O3 measures (:data:`O3_READINGS`): the rebuilt Eq. 17 (default),
         or the move's clearance from the sensed points beyond the body's

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 from pandas.io.formats.style import Styler
 
-from .. import paths
+from .. import model, paths
 
 __all__ = ["paper_table", "compare_weights", "compare_ranks", "styled", "StyledTable", "summary_lines",
            "VERDICT_RULES", "verdict_markdown", "README_MARKERS", "readme_with_verdicts",
@@ -258,7 +258,11 @@ def verdict_markdown() -> str:
             near.append(abs(p8.loc[m, col] - med) <= 0.25 * abs(med))
         mark = "✓" if all(inside) else ("≈" if all(near) else "✗")
         paper = ", ".join(f"{m} {p8.loc[m, col]:g}" for m in p8.index if not pd.isna(p8.loc[m, col]))
-        out.append(f"| Table 8 {label} (`table8_placements.csv`) | {paper} | {'; '.join(cells)} | {mark} | 07 |")
+        why = ""
+        if col == "distance_m":  # which reading the model is, and why (fahp.model)
+            why = (f"; the model's reading: O2 {model.ROTATION}, O1 {model.O1}, cost {model.COST_RULE}, ranked first of "
+                   f"the readings by a score of Table 8's pattern declared before the search (`table8_readings.csv`, notebook 04)")
+        out.append(f"| Table 8 {label} (`table8_placements.csv`{why}) | {paper} | {'; '.join(cells)} | {mark} | 07 |")
     cells = []
     for w, g in runs.groupby("world", sort=False):
         reach = g.groupby("method", sort=False).reached.agg(["sum", "size"])

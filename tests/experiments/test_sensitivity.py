@@ -47,18 +47,30 @@ def test_switch_d_errors(top, message):
         sensitivity.switch_d(_table([(1.0, 1, 3), (1.0, 2, 2)]), top)
 
 
-def test_model_table5_switches_at_the_model_d():
-    # With the model MF_1 keeps pure distance weights up to d = 1.3 (extent analysis, notebook 02)
-    # and gives rotation weight from d = 1.4 = model.D on, where the top three switch.
-    t5 = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_DIST, model.D_GRID))
+TURN = {"rotation": "turn", "o1": "distance"}  # the reading of O2 and O1 before version 0.2.0
+
+
+def test_the_turn_reading_switches_table5_at_d_1_4():
+    # MF_1 keeps pure distance weights up to d = 1.3 (extent analysis, notebook 02) and gives rotation
+    # weight from d = 1.4 = model.D on, where the top three switch under the turn reading of O2.
+    t5 = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_DIST, model.D_GRID, **TURN))
     assert sensitivity.switch_d(t5, SWITCH) == 1.4 == model.D
     top = t5[t5["rank"] == 1].set_index("d")["alternative"]
     assert (top[top.index <= 1.3] == 184).all()  # 184: the alternative the target bearing is fitted to
 
 
-def test_model_table6_switches_one_step_earlier():
+def test_the_model_reading_loses_table5s_switch():
+    # Fitted to Table 8 (model.ROTATION, model.O1): rank 1 stays 184 where the weights are pure distance
+    # (the forced rows), and the top three never become 251, 250, 252.
+    t5 = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_DIST, model.D_GRID))
+    assert np.isnan(sensitivity.switch_d(t5, SWITCH))
+    top = t5[t5["rank"] == 1].set_index("d")["alternative"]
+    assert (top[top.index <= 1.3] == 184).all()
+
+
+def test_the_turn_reading_switches_table6_one_step_earlier():
     # Symmetric judgements give MF_2 distance and rotation weights from d = 1.3 (0.005 each).
-    t6 = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_SAFETY, model.D_GRID))
+    t6 = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_SAFETY, model.D_GRID, **TURN))
     assert sensitivity.switch_d(t6, SWITCH) == 1.3
     assert t6.query("d == 0.5 and rank == 1").alternative.item() == 49
 
@@ -71,14 +83,15 @@ def test_printed_dead_band_ties_every_alternative_of_the_three_gaps():
     assert t6.alternative.tolist() == [1, 2, 3, 4, 5]
 
 
-def test_model_alternatives_rows_and_model_marked(alternatives):
+def test_model_alternatives_rows_and_model_marked(alternatives, factory):
     a = alternatives
     assert list(a[["rotation", "cost"]].itertuples(index=False, name=None)) == [
         ("turn", "epsilon"), ("turn", "exp"), ("printed", "epsilon"), ("printed", "exp")]
-    assert a["model"].tolist() == [True, False, False, False]
-    assert a.loc[a["model"], "switch_d"].item() == 1.4
-    # Only the turn reading with 1/(v + eps) switches to 251, 250, 252; exp(-v) and the printed O2 drift.
-    assert a.loc[~a["model"], "switch_d"].isna().all()
+    assert a["model"].tolist() == [False, False, True, False]
+    # With the model's O1 (the excess) no reading of O2 and the cost switches to 251, 250, 252.
+    assert a["switch_d"].isna().all()
+    turn = sensitivity.model_alternatives(factory, SWITCH, rotations=("turn",), costs=("epsilon",), o1="distance")
+    assert turn["switch_d"].item() == 1.4 and not turn["model"].item()
 
 
 def test_model_alternatives_navigation_equals_paper_runs(alternatives, factory):

@@ -55,11 +55,11 @@ def test_four_factory_runs_never_touch_and_step_the_model_reach(runs, factory, n
         assert shortest_path(factory).length <= metrics.path_length(r.path)
 
 
-def test_the_paper_factory_runs_reach_but_safety_first_fahp(runs):
-    """Three of the paper's four rows reach the factory's target under the sensed rule; FAHP_safety, whose
-    candidates lie 0.33 m nearer than on the paper's boundary, wanders past it (notebook 05)."""
-    assert {n: r.status for n, (p, r) in runs.items()} == {
-        "AHP_dist": "reached", "AHP_safety": "reached", "FAHP_dist": "reached", "FAHP_safety": "max_steps"}
+def test_the_paper_factory_runs_all_reach_nearly_straight(runs):
+    """The paper's four rows reach the factory's target on the model (fitted to Table 8's pattern,
+    notebook 04), each within 10 % of the 78 m from start to target."""
+    assert {n: r.status for n, (p, r) in runs.items()} == dict.fromkeys(runs, "reached")
+    assert all(metrics.path_length(r.path) < 1.1 * 78 for _, r in runs.values())
 
 
 def test_same_inputs_give_identical_paths(factory):
@@ -155,13 +155,13 @@ def test_inconsistent_planner_warns_or_raises():
 
 def test_sensitivity_tables_structure():
     ds = np.round(np.arange(0.5, 1.51, 0.1), 1)
-    t = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_DIST, ds))
+    t = sensitivity.rank_table(sensitivity.fahp_planners(fahp.RM_DIST, ds, rotation="turn", o1="distance"))
     assert list(t.columns[:4]) == ["d", "rank", "alternative", "angle_deg"]
     assert len(t) == 5 * len(ds) and set(t["rank"]) == {1, 2, 3, 4, 5}
     # Angles follow Eq. 11 from the heading -49.60 deg; alternative 251 is straight ahead.
     np.testing.assert_allclose(t.angle_deg, np.round(-139.6 + 0.36 * (t.alternative - 1), 2), atol=1e-9)
     top = t[t["rank"] == 1].set_index("d")["alternative"]
-    assert top[0.5] == 184 and top[1.5] == 251  # Table 5's two regimes
+    assert top[0.5] == 184 and top[1.5] == 251  # Table 5's two regimes (the turn reading of O2 switches)
     assert sensitivity.three_gap_free().sum() == 466
 
 
@@ -337,9 +337,9 @@ def test_subgoal_evaluates_the_objectives_at_the_reduced_radius():
 
 def test_trace_recomputes_every_decision_of_the_run(factory):
     p = Planner("fahp", "dist")
-    r, decisions, evs = trace(factory, p, max_steps=30)
-    assert len(decisions) == len(evs) == r.decisions == 30
-    np.testing.assert_array_equal(r.path, navigate(factory, p, max_steps=30).path)
+    r, decisions, evs = trace(factory, p, max_steps=20)
+    assert len(decisions) == len(evs) == r.decisions == 20
+    np.testing.assert_array_equal(r.path, navigate(factory, p, max_steps=20).path)
     for d, ev, sm in zip(decisions, evs, r.subgoal_safety):
         assert any(np.array_equal(d.pose, q) for q in r.path)
         assert ev.safety[ev.choice] == pytest.approx(sm)
@@ -392,7 +392,7 @@ def test_excess_o1_keeps_heading_for_a_far_target():
     ranges = np.full(LRF().beams, 2.0)
     bearing = {}
     for o1 in ("distance", "excess"):
-        p = Planner("fahp", rm=model.SAFE_RM, o1=o1)
+        p = Planner("fahp", rm=model.SAFE_RM, o1=o1, rotation="turn")  # the turn decides what Eq. 14 leaves
         for far in (3.0, 20.0):
             ev = evaluate(p, np.zeros(3), ranges, (far * np.cos(np.pi / 3), far * np.sin(np.pi / 3)), Robot())
             bearing[o1, far] = np.degrees(ev.angles[ev.choice])

@@ -13,7 +13,7 @@ WALL = world_from_dict({"name": "wall", "bounds": [0, 0, 12, 12], "obstacles": [
 
 
 def test_executed_trajectory_follows_the_plan_and_keeps_clearance():
-    plan = navigate(WALL, Planner(method="ahp", rotation="printed", rm=[[1, 4, 6], [1 / 4, 1, 2], [1 / 6, 1 / 2, 1]]))
+    plan = navigate(WALL, Planner(method="ahp", rotation="printed", o1="distance", rm=[[1, 4, 6], [1 / 4, 1, 2], [1 / 6, 1 / 2, 1]]))
     assert plan.status == "reached"
     ex = execute(WALL, plan)
     assert ex.status == "reached"
