@@ -117,7 +117,8 @@ def test_summary_splits_table5_rank1_into_forced_and_chosen():
     # the target bearing (-73.72 deg, alternative 184) is fitted to the paper's rank 1 at d <= 0.7
     assert sensitivity.forced_d(report.paper_table("table5")) == [0.5, 0.6, 0.7]
     lines = report.summary_lines()  # on the committed data/results
-    assert ("Table 5: rank 1 agrees at 5/11 values of d (3 forced by the fitted target bearing, 2 by the choice "
+    # the model (fitted to Table 8) keeps only the forced agreements; the turn reading's switch is not its
+    assert ("Table 5: rank 1 agrees at 3/11 values of d (3 forced by the fitted target bearing, 0 by the choice "
             "of O2), whole top five at 0/11") in lines
     assert "Table 6: rank 1 agrees at 0/11 values of d, whole top five at 0/11" in lines
 

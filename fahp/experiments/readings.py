@@ -1,16 +1,12 @@
 """Readings of the paper's fuzzy AHP enumerated against its Table 7.
 
-The paper's Section 4 leaves several choices open (notebook 02): the fuzzy
-number of an equal-importance judgement and of the diagonal (Table 4, Eq. 19),
-the inverse in Eq. 22, and which crisp matrix its MF_2 is. A *reading* is
-one choice of each: keyword values for :func:`fahp.decision.fuzzy.fuzzify` and for
-:func:`fahp.decision.fuzzy.extent_weights`, and one candidate crisp matrix per
-Table 7 matrix. :func:`reading_errors` computes every combination's priority
-vectors over the paper's ``d`` and its largest absolute difference from the
-paper's table, which is passed in as data (``report.paper_table("table7")``).
-The options enumerated are the ones
-``fahp`` implements (:data:`FUZZIFY_OPTIONS`, :data:`EXTENT_OPTIONS`), so the
-count of readings is the product of their sizes and of the candidates.
+The paper's Section 4 leaves several choices open (notebook 02): the fuzzy number of an
+equal-importance judgement and of the diagonal (Table 4, Eq. 19), the inverse in Eq. 22, and which
+crisp matrix its MF_2 is. A *reading* is one choice of each: keyword values for
+:func:`fahp.decision.fuzzy.fuzzify` and :func:`fahp.decision.fuzzy.extent_weights`, and one candidate
+crisp matrix per Table 7 matrix. :func:`reading_errors` computes every combination's largest
+absolute difference from the paper's table over its ``d`` (the table passed in as data); the options
+are those ``fahp`` implements (:data:`FUZZIFY_OPTIONS`, :data:`EXTENT_OPTIONS`).
 :func:`ceiling_search` widens the family (four normalisations of the extents, three weightings), and
 :func:`overlap_gaps`, :func:`overlap_onset`, :func:`paper_onsets` and :func:`mf2_from_mf1` give the
 structural reason no reading reaches Table 7 (notebook 02).

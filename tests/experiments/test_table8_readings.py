@@ -45,8 +45,9 @@ def test_score_hand_computed():
     assert s["FAHP_safety reached"] == 1 and s["table5 agreements"] == "0/8"
 
 
-def test_table5_agreements_of_the_model_are_its_two_at_the_switch():
-    assert T.table5_agreements({"cost": model.COST_RULE, "o1": model.O1, "rotation": model.ROTATION}, PAPER5) == (2, 8)
+def test_table5_agreements_the_turn_readings_two_at_the_switch_and_none_of_the_model():
+    assert T.table5_agreements({"cost": "epsilon", "o1": "distance", "rotation": "turn"}, PAPER5) == (2, 8)
+    assert T.table5_agreements({"cost": model.COST_RULE, "o1": model.O1, "rotation": model.ROTATION}, PAPER5) == (0, 8)
 
 
 def test_reading_runs_are_notebook_07s_runs():
