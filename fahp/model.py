@@ -34,9 +34,9 @@ __all__ = ["ROTATION", "COST_RULE", "O1", "EQUAL", "DIAGONAL", "INVERSE", "D_GRI
 #: agreements; equal weights). Three readings tied first at 0.708; the search's declared tie-break (the
 #: grid's order) took this one. It is O2 as Eq. 16 prints it (the bearing from the candidate to the target
 #: against the heading), O1 as the distance in excess of the least a move of the cycle's reach can leave
-#: (Eq. 6 compares costs by their ratios; 20 m from the target Eq. 14's distances differ by a few per cent
-#: across the candidates, so the turn decided and a safety-first robot wandered), and a cost entering
-#: Eq. 6 as ``1 / (v + eps)`` (:func:`cost_epsilon`). It loses Table 5's switch to 251, 250, 252, which
+#: (Eq. 6 compares costs by their ratios; 20 m from the target Eq. 14's distances differ by about 16 %
+#: across the candidates while the turns differ up to ninefold, so the turn decided and a safety-first
+#: robot wandered), and a cost entering Eq. 6 as ``1 / (v + eps)`` (:func:`cost_epsilon`). It loses Table 5's switch to 251, 250, 252, which
 #: the turn reading gave at d = 1.4 and 1.5. Before version 0.2.0 the model was
 #: ``ROTATION = "turn"``, ``O1 = "distance"`` (now options: ``Planner(rotation="turn", o1="distance")``);
 #: ``cost="exp"`` with the turn tied with it (notebook 04).
