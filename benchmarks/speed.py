@@ -91,7 +91,7 @@ def run(repeat: int = 200) -> list[dict]:
     t_dec = median_time(lambda: decision(ahp_dist, pose, open_ranges, world.goal, reach, free_at, radius, lrf),
                         repeat, 50)
     rows.append({"quantity": "decision, O(gamma) weights", "value": t_dec * 1e6, "unit": "us", "n": lrf.beams,
-                 "note": f"501 free candidates, AHP_dist, turn reading; {LRF_PERIOD / t_dec:.0f}x below a 25 ms LRF period"})
+                 "note": f"501 free candidates, AHP_dist, O2 {model.ROTATION}, O1 {model.O1}; {LRF_PERIOD / t_dec:.0f}x below a 25 ms LRF period"})
     t_pair = median_time(lambda: decision(ahp_dist, pose, open_ranges, world.goal, reach, free_at, radius, lrf,
                                           pairwise=True), max(5, repeat // 10), 3, warmup=2)
     rows.append({"quantity": "decision, explicit pairwise matrices", "value": t_pair * 1e6, "unit": "us", "n": lrf.beams,
