@@ -35,6 +35,7 @@ __all__ = [
     "possibility",
     "intersection",
     "extent_weights",
+    "possibility_weights",
     "buckley_weights",
     "OBJECTIVE_METHODS",
     "objective_weights",
@@ -370,7 +371,13 @@ def extent_weights(mf, inverse: str = model.INVERSE) -> np.ndarray:
     if inverse == "printed":
         # Eq. 22 as printed can reorder l, m, u; Eq. 24 assumes a TFN, so sort.
         s = np.sort(s, axis=1)
-    v = _pairwise_possibility(s)
+    return possibility_weights(s)
+
+
+def possibility_weights(s) -> np.ndarray:
+    """Eqs. 25-28 on extents ``s`` (n >= 2, each row an ordered ``(l, m, u)``): ``d'(A_i) =
+    min_{k != i} V(S_i >= S_k)``, normalised to sum to 1."""
+    v = _pairwise_possibility(np.asarray(s, dtype=float))
     np.fill_diagonal(v, np.inf)
     dprime = v.min(axis=1)
     # The extent with the largest m has V = 1 against all others, so the sum is >= 1.

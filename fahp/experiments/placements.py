@@ -244,6 +244,21 @@ def claim_verdicts(df: pd.DataFrame, claim: Claim, safety: str = SAFETY_MEASURE,
     return (better.all(axis=1) & reached[list(names)].all(axis=1)).rename(claim.claim)
 
 
+def _cluster_bootstrap(values, groups, confidence: float, seed: int):
+    """Percentile interval of the mean of ``values`` resampling the ``groups`` (9999 resamples, seeded);
+    None when there is one group or every value is the same (no resample can move the mean)."""
+    x = np.asarray(values, dtype=float)
+    labels, inverse = np.unique(np.asarray(groups), return_inverse=True)
+    n = len(labels)
+    if n <= 1 or np.ptp(x) == 0:
+        return None
+    total, size = np.bincount(inverse, weights=x, minlength=n), np.bincount(inverse, minlength=n)
+    pick = np.random.default_rng(seed).integers(0, n, (9999, n))
+    boot = total[pick].sum(axis=1) / size[pick].sum(axis=1)
+    a = (1 - confidence) / 2
+    return float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))
+
+
 def holds_interval(verdicts, confidence: float = 0.95, seed: int = CI_SEED, groups=None) -> tuple[float, float]:
     """95 % interval for the fraction of placements where a claim holds.
 
@@ -263,14 +278,10 @@ def holds_interval(verdicts, confidence: float = 0.95, seed: int = CI_SEED, grou
         return float("nan"), float("nan")
     p = x.mean()
     if groups is not None:
-        labels, inverse = np.unique(np.asarray(groups), return_inverse=True)
-        n = len(labels)
-        holds, size = np.bincount(inverse, weights=x, minlength=n), np.bincount(inverse, minlength=n)
-        if n > 1 and p not in (0.0, 1.0):
-            pick = np.random.default_rng(seed).integers(0, n, (9999, n))
-            boot = holds[pick].sum(axis=1) / size[pick].sum(axis=1)
-            a = (1 - confidence) / 2
-            return float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))
+        n = len(np.unique(np.asarray(groups)))
+        interval = _cluster_bootstrap(x, groups, confidence, seed)
+        if interval is not None:
+            return interval
     if p in (0.0, 1.0) or n == 1:
         z = stats.norm.ppf(0.5 + confidence / 2)
         centre, half = (p + z * z / (2 * n)), z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
@@ -292,15 +303,10 @@ def _difference_interval(d, groups, confidence: float, seed: int = CI_SEED) -> t
     ``groups`` (as :func:`holds_interval`); when every difference is the same, that value widened by the
     Wilson bound of "0 of the groups" on each side (no resample can move it, a finite sample can)."""
     d = np.asarray(d, dtype=float)
-    labels, inverse = np.unique(np.asarray(groups), return_inverse=True)
-    n = len(labels)
-    total, size = np.bincount(inverse, weights=d, minlength=n), np.bincount(inverse, minlength=n)
-    if n > 1 and np.ptp(d) > 0:
-        pick = np.random.default_rng(seed).integers(0, n, (9999, n))
-        boot = total[pick].sum(axis=1) / size[pick].sum(axis=1)
-        a = (1 - confidence) / 2
-        return float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))
-    w = holds_interval(np.zeros(n), confidence)[1]
+    interval = _cluster_bootstrap(d, groups, confidence, seed)
+    if interval is not None:
+        return interval
+    w = holds_interval(np.zeros(len(np.unique(np.asarray(groups)))), confidence)[1]
     return float(max(-1.0, d.mean() - w)), float(min(1.0, d.mean() + w))
 
 

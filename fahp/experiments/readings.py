@@ -137,14 +137,11 @@ def normalised_extents(mf, normalisation: str = "chang") -> np.ndarray:
     (shape (n, 3), each row sorted)."""
     if normalisation not in NORMALISATIONS:
         raise ValueError(f"normalisation must be one of {NORMALISATIONS}, got {normalisation!r}")
+    if normalisation in ("chang", "printed"):  # Eq. 22, with Chang's inverse or as printed
+        return np.sort(fuzzy.synthetic_extents(mf, inverse=normalisation), axis=1)
     rows = fuzzy.check_fuzzy_matrix(mf).sum(axis=1)
-    total = rows.sum(axis=0)
-    if normalisation == "chang":
-        s = rows / total[::-1]
-    elif normalisation == "printed":
-        s = rows / total
-    elif normalisation == "crisp":
-        s = rows / total[1]
+    if normalisation == "crisp":
+        s = rows / rows.sum(axis=0)[1]
     else:
         l, m, u = rows.T
         s = np.column_stack((l / (l + (u.sum() - u)), m / m.sum(), u / (u + (l.sum() - l))))
@@ -178,15 +175,9 @@ def overlap_onset(rm, objective: int, normalisation: str = "chang", grid=None, *
     """The smallest ``d`` of ``grid`` (default 0.50 to 3.00 in steps of 0.01) at which objective
     ``objective`` (0-based) overlaps the best extent, i.e. may get a weight; NaN if it never does
     (or ``d`` leaves the fuzzification's range first)."""
-    grid = np.round(np.arange(0.5, 3.0001, 0.01), 2) if grid is None else grid
-    for d in grid:
-        try:
-            gap = overlap_gaps(rm, float(d), normalisation, **fuzzify_kw)[objective]
-        except ValueError:  # d too large for a judgement of the matrix
-            return float("nan")
-        if gap < 0:
-            return float(d)
-    return float("nan")
+    grid = np.round(np.arange(0.5, 3.0001, 0.01), 2) if grid is None else np.asarray(grid, dtype=float)
+    overlaps = np.flatnonzero(gap_curve(rm, objective, normalisation, grid, **fuzzify_kw) < 0)  # NaN: False
+    return float(grid[overlaps[0]]) if overlaps.size else float("nan")
 
 
 def paper_onsets(paper: pd.DataFrame, matrix: str) -> dict:
@@ -222,9 +213,7 @@ def _ceiling_weights(mf, normalisation: str, weighting: str) -> np.ndarray:
     if weighting == "centroid":
         c = s.mean(axis=1)
         return c / c.sum()
-    n = len(s)
-    dprime = np.array([min(fuzzy.possibility(s[i], s[k]) for k in range(n) if k != i) for i in range(n)])
-    return dprime / dprime.sum()
+    return fuzzy.possibility_weights(s)
 
 
 def ceiling_search(candidates: Mapping[str, object], paper: pd.DataFrame,

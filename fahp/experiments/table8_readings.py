@@ -94,7 +94,8 @@ def table5_agreements(reading: dict, paper5: pd.DataFrame) -> tuple[int, int]:
     forced = set(sensitivity.forced_d(paper5))
     ds = [d for d in model.D_GRID if round(d, 2) not in forced]
     ours = sensitivity.rank_table(sensitivity.fahp_planners(ahp.RM_DIST, ds, **reading), k=1)
-    first = paper5[paper5["rank"] == 1].set_index(paper5[paper5["rank"] == 1]["d"].round(2))["alternative"]
+    top = paper5[paper5["rank"] == 1]
+    first = top.set_index(top["d"].round(2))["alternative"]
     agree = sum(int(a == first[round(d, 2)]) for d, a in zip(ours["d"], ours["alternative"]))
     return agree, len(ds)
 
