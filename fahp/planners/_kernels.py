@@ -128,6 +128,51 @@ def blocked(xy, required, state, answers, gx0, gy0, cell, pts, head, nxt, bx0, b
 
 
 @jit
+def beams_through(px, py, th, a0, res, beams, rmax, ranges, tol, pts, head, nxt, bx0, by0, size, drop):
+    """:func:`beams_through_reference`'s flags into ``drop`` (False on entry), reading only the buckets within
+    ``rmax`` of ``(px, py)``; returns how many it set. Per point its distance and bearing, the nearest beam
+    ``rint((rel - a0) / res)`` and that beam's reading, with the reference's operations (Python's float
+    ``%`` is numpy's ``mod``)."""
+    nbx, nby = head.shape
+    i0, i1 = bucket_span(px - rmax, px + rmax, bx0, size, nbx)
+    j0, j1 = bucket_span(py - rmax, py + rmax, by0, size, nby)
+    echo = rmax * (1.0 - 1e-12)
+    two_pi = 2.0 * math.pi
+    count = 0
+    for i in range(i0, i1 + 1):
+        for j in range(j0, j1 + 1):
+            k = head[i, j]
+            while k >= 0:
+                dx = pts[k, 0] - px
+                dy = pts[k, 1] - py
+                d = np.hypot(dx, dy)
+                if d < rmax:
+                    rel = (np.arctan2(dy, dx) - th + math.pi) % two_pi - math.pi
+                    b = np.rint((rel - a0) / res)
+                    if b >= 0.0 and b < beams:
+                        r = ranges[int(b)]
+                        if r < echo and r > d + tol:
+                            drop[k] = True
+                            count += 1
+                k = nxt[k]
+    return count
+
+
+def beams_through_reference(px, py, th, a0, res, beams, rmax, ranges, tol, pts) -> np.ndarray:
+    """Whether a beam of the scan ``ranges`` (taken at ``(px, py, th)``, beam 0 at ``a0``, ``res`` apart)
+    passed each point ``pts`` (M, 2): within ``rmax`` and the field of view, the beam nearest its bearing
+    has an echo (below ``rmax``) farther than the point by more than ``tol``
+    (:meth:`fahp.planners.memory.PointMap.clear_beams`)."""
+    dx, dy = pts[:, 0] - px, pts[:, 1] - py
+    d = np.hypot(dx, dy)
+    rel = (np.arctan2(dy, dx) - th + math.pi) % (2 * math.pi) - math.pi
+    beam = np.rint((rel - a0) / res).astype(np.int64)
+    seen = (beam >= 0) & (beam < beams) & (d < rmax)
+    r = np.where(seen, ranges[np.clip(beam, 0, beams - 1)], 0.0)
+    return seen & (r < rmax * (1.0 - 1e-12)) & (r > d + tol)
+
+
+@jit
 def on_grid(pts, x0, y0, cell, n0, n1):
     """Whether every point is finite with ``(p - origin) / cell`` in [1, n - 1) on both axes
     (:meth:`PointMap.add`'s check: its stamp and its buckets stay inside the arrays)."""

@@ -236,15 +236,16 @@ class PointMap:
         """
         if self._n == 0:
             return 0
-        ranges = np.asarray(ranges, dtype=float)
-        pts = self._points
-        dx, dy = pts[:, 0] - pose[0], pts[:, 1] - pose[1]
-        d = np.hypot(dx, dy)
-        rel = (np.arctan2(dy, dx) - pose[2] + math.pi) % (2 * math.pi) - math.pi
-        beam = np.rint((rel - lrf.relative_angles[0]) / lrf.resolution).astype(np.int64)
-        seen = (beam >= 0) & (beam < lrf.beams) & (d < lrf.range)
-        r = np.where(seen, ranges[np.clip(beam, 0, lrf.beams - 1)], 0.0)
-        return self.remove(seen & (r < lrf.range * (1.0 - 1e-12)) & (r > d + tolerance))
+        ranges = np.ascontiguousarray(ranges, dtype=float)
+        if ranges.shape != (lrf.beams,):
+            raise ValueError(f"ranges must hold one reading per beam, shape ({lrf.beams},), got {ranges.shape}")
+        drop = np.zeros(self._n, dtype=bool)
+        if _kernels.beams_through(float(pose[0]), float(pose[1]), float(pose[2]), float(lrf.relative_angles[0]),
+                                      float(lrf.resolution), int(lrf.beams), float(lrf.range), ranges,
+                                      float(tolerance), self._buf, self._head, self._next,
+                                      float(self._bucket_origin[0]), float(self._bucket_origin[1]), self._bucket, drop) == 0:
+            return 0
+        return self.remove(drop)
 
     def clear_around(self, xy, radius: float) -> int:
         """Forget every kept point within ``radius`` [m] of ``xy`` (a recovery's costmap clearing round the

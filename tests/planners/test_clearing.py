@@ -94,3 +94,31 @@ def test_clear_around_forgets_the_neighbourhood():
     pm.add([[0.5, 0.0], [0.0, 0.9], [2.0, 2.0]])
     assert pm.clear_around((0.0, 0.0), 1.0) == 2
     assert pm.points.tolist() == [[2.0, 2.0]] and not pm.blocked([[0.5, 0.0]], 0.37)[0]
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n_points=st.integers(1, 400))
+def test_the_compiled_clearing_flags_the_references_points(seed, n_points):
+    """The kernel reads only the buckets within range and flags exactly the points the numpy reference
+    flags, from any pose (headings all round, points on every side and beyond the range)."""
+    from fahp.planners import _kernels
+
+    rng = np.random.default_rng(seed)
+    pm = PointMap((0, 0, 8, 8), 0.37)
+    pm.add(rng.uniform(0, 8, (n_points, 2)))
+    pose = np.array([*rng.uniform(1, 7, 2), rng.uniform(-4, 4)])
+    ranges = np.where(rng.random(LRF2.beams) < 0.2, LRF2.range, rng.uniform(0.1, 2.0, LRF2.beams))
+    args = (float(pose[0]), float(pose[1]), float(pose[2]), float(LRF2.relative_angles[0]), float(LRF2.resolution),
+            LRF2.beams, LRF2.range, ranges, 0.07)
+    want = _kernels.beams_through_reference(*args, pm.points)
+    drop = np.zeros(len(pm.points), dtype=bool)
+    n = _kernels.beams_through(*args, pm._buf, pm._head, pm._next, *pm._bucket_origin, pm._bucket, drop)
+    assert np.array_equal(drop, want) and n == int(want.sum())
+    assert pm.clear_beams(pose, ranges, LRF2, 0.07) == n and len(pm.points) == len(want) - n
+
+
+def test_clear_beams_refuses_a_scan_of_the_wrong_size():
+    pm = PointMap((-3, -3, 3, 3), 0.37)
+    pm.add([[1.0, 0.0]])
+    with pytest.raises(ValueError, match="one reading per beam"):
+        pm.clear_beams(np.zeros(3), np.ones(5), LRF2, 0.07)
