@@ -9,7 +9,7 @@ symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 :func:`fahp.decision.fuzzy.d_rule` fixes from the paper's own grid (notebook
 06); how a robot that knows only its scan moves (:func:`candidate_reach`,
 :data:`SENSE_FLOOR`, :data:`SENSE_BEAMS`, :data:`MAP_KINDS`; docs/knowledge.md); and what
-noise asks of it (:data:`GOAL_TOLERANCE`, :data:`ARRIVAL_TOLERANCE`, :data:`MARGIN`, :data:`CLEARING_TOLERANCE`, :data:`RECOVERY_RETRIES`, :data:`STRETCH`, :data:`SAFE_DISTANCE`,
+noise asks of it (:data:`GOAL_TOLERANCE`, :data:`ARRIVAL_TOLERANCE`, :data:`MARGIN`, :data:`CLEARING_TOLERANCE`, :data:`RECOVERY_RETRIES`, :data:`BACKUP_SPEED`, :data:`STRETCH`, :data:`SAFE_DISTANCE`,
 :data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md); and what Table 8's "steep turns" count
 (:data:`STEEP_TURN_DEG`; docs/metrics.md).
 This module imports nothing of the package.
@@ -23,7 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["ROTATION", "COST_RULE", "O1", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
-           "GOAL_TOLERANCE", "ARRIVAL_TOLERANCE", "MARGIN", "CLEARING_TOLERANCE", "RECOVERY_RETRIES", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
+           "GOAL_TOLERANCE", "ARRIVAL_TOLERANCE", "MARGIN", "CLEARING_TOLERANCE", "RECOVERY_RETRIES", "BACKUP_SPEED", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
            "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG"]
 
 #: The reading of the choices the paper leaves open in Eqs. 6, 14 and 16, **fitted to the paper's tables**
@@ -169,6 +169,11 @@ CLEARING_TOLERANCE = 0.07
 #: sequence six times per goal (``number_of_retries="6"``): without a bound a robot in a closed pocket
 #: recovers, moves, is blocked and recovers again until its budget runs out.
 RECOVERY_RETRIES = 6
+
+#: [m/s] the speed of a timed planner's recovery back-up (the DWA's; a sub-goal planner's back-up is one
+#: move). Every back-up is a body length, two radii (Nav2's default behaviour tree backs up 0.30 m, the
+#: length of its reference robot), at the 0.15 m/s that tree backs up at.
+BACKUP_SPEED = 0.15
 
 #: [m] the move clearance beyond which O3 of ``FAHP_safe`` stops rewarding more room: the metrics' 0.5 m
 #: "near an obstacle" (docs/metrics.md); beyond it every candidate ties and distance decides.

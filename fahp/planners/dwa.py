@@ -85,8 +85,11 @@ class DWA:
     recovery : bool
         When the no-progress test fires, recover once before giving up:
         forget the memory within the sensing range, brake, spin a full turn in
-        place (re-sensing all round; the DWA does not reverse, so it does not
-        back up), and drive on with the test restarted; ``"stalled"`` if it
+        place (re-sensing all round), then, if the robot is still inside its
+        margin, back up a body length (two radii) at
+        :data:`fahp.model.BACKUP_SPEED` straight back
+        where the refilled memory has the way free (Nav2's clear, spin, back-up
+        sequence), and drive on with the test restarted; ``"stalled"`` if it
         fires again before any progress, or after
         :data:`fahp.model.RECOVERY_RETRIES` recoveries in the run. Default False.
     name : str
@@ -358,10 +361,14 @@ def evaluate_window(dwa: DWA, robot: Robot, pose, velocity, goal, points) -> Win
     bound = geo.reach + lim.v_max * dt + required
     d0 = min(float(pmap.distance(pose[None, :2], bound)[0]), bound)
     # Already inside its margin (a point newly seen, or misplaced by the pose estimate's error), the
-    # robot is not allowed to drive on: only a trajectory whose every sample is back outside the margin
-    # is admissible (none that turns on the spot), else it brakes (Nav2's DWB likewise rejects every
-    # trajectory through the inscribed cost and reports failure; docs/dwa.md).
-    free2 = (d0 - required) ** 2 if d0 >= required else -1.0
+    # robot may only leave it: admissible are the trajectories that come no closer to any point than it
+    # is now, sample by sample and while braking, and whose last sample within the reach is back outside
+    # the margin (none that turns on the spot). If the memory says it is closer than its radius, nothing
+    # is admissible and it brakes (Nav2's DWB likewise rejects every trajectory through the inscribed
+    # cost and reports failure, and the recovery takes over; docs/dwa.md).
+    escape = robot.radius <= d0 < required
+    floor = d0 if escape else required
+    free2 = (d0 - required) ** 2 if d0 >= required else (0.0 if escape else -1.0)
     # Each trajectory's first blocked sample (exact; the Lipschitz ball and then the grid settle
     # most samples). Column j of `first` is sample j + 1.
     k = vf.size
@@ -369,8 +376,10 @@ def evaluate_window(dwa: DWA, robot: Robot, pose, velocity, goal, points) -> Win
     x_end, y_end = np.empty(k), np.empty(k)
     if not _kernels.window_hits(float(pose[0]), float(pose[1]), float(pose[2]), vf, dt, geo.t, geo.sinc, geo.half, geo.reach,
                                 geo.brake_dv, geo.brake_sinc, geo.brake_th, geo.brake_half, free2,
-                                required, *pmap.kernel_args(required), first, brake_free, x_end, y_end):
+                                floor, *pmap.kernel_args(floor), first, brake_free, x_end, y_end):
         raise ValueError("the pose must be finite")
+    if escape:
+        brake_free &= _leaves(pose, vf, nw, dt, geo, pmap, required)
     bearing = np.arctan2(goal[1] - y_end, goal[0] - x_end)  # numpy's arctan2; the rest in window_score
     dist, heading, clear, vel, g, score = (np.empty(k) for _ in range(6))
     admissible = np.empty(k, dtype=bool)
@@ -389,6 +398,19 @@ def evaluate_window(dwa: DWA, robot: Robot, pose, velocity, goal, points) -> Win
                   admissible=admissible.reshape(shape), heading=heading.reshape(shape),
                   clearance=clear.reshape(shape), velocity=vel.reshape(shape),
                   score=score.reshape(shape), choice=choice, command=command)
+
+
+def _leaves(pose, vf, nw: int, dt: float, geo, pmap: PointMap, required: float) -> np.ndarray:
+    """Whether each trajectory's last held sample within the reach keeps ``required`` from every point:
+    the trajectories that take a robot inside its margin back out of it (a trajectory at rest does not)."""
+    j = np.arange(vf.size) % nw
+    n = geo.t.size
+    with np.errstate(divide="ignore", invalid="ignore"):
+        last = np.where(vf > 0, np.minimum(n - 1, np.floor(geo.reach / (vf * dt) + 1e-9)), 0).astype(np.int64)
+    c = vf * geo.t[last] * geo.sinc[j, last]
+    a = pose[2] + geo.half[j, last]
+    end = np.column_stack([pose[0] + c * np.cos(a), pose[1] + c * np.sin(a)])
+    return (vf > 0) & ~pmap.blocked(end, required)
 
 
 # ---------------------------------------------------------------------------
@@ -417,7 +439,8 @@ class _Run:
         self.best = float(np.hypot(*(task.goal - task.start[:2]))) if progress is None else math.inf
         self.t_best = 0.0
         self.spin: float | None = None  # [rad] turned so far by a recovery's spin in progress
-        self.recovered = False  # a recovery since the last progress
+        self.looked = False  # a recovery's spin has just ended: back up next if still inside the margin
+        self.backing: float | None = None  # [m] still to back up in a recovery's back-up in progress
         self.episodes = 0  # recoveries in the run
 
     def decide(self, percept) -> Move | Stop:
@@ -427,11 +450,10 @@ class _Run:
             d_goal = float(np.hypot(*(task.goal - pose[:2])))
             if d_goal - dwa.goal_tolerance > task.robot.limits.v_max * dwa.dt * percept.steps_left:
                 return Stop("max_steps")  # out of reach within the budget even straight at v_max
-        elif self.spin is None and self._stalled(pose, percept.step * dwa.dt):
-            if not dwa.recovery or self.recovered or self.episodes >= model.RECOVERY_RETRIES:
+        elif self.spin is None and self.backing is None and self._stalled(pose, percept.step * dwa.dt):
+            if not dwa.recovery or self.episodes >= model.RECOVERY_RETRIES:
                 return Stop("stalled")
-            self.memory.clear_around(pose[:2], task.robot.sensor_range)
-            self.spin, self.recovered, self.episodes = 0.0, True, self.episodes + 1
+            self._begin_recovery(pose)
         if self.sense is None:
             points, target = hit_points(pose, percept.ranges, task.robot.sensor), task.goal
         else:
@@ -441,9 +463,23 @@ class _Run:
         self.memory.add(points)
         if self.spin is not None:
             return self._spin(pose, percept.step * dwa.dt)
+        if self.looked:
+            self.looked = False
+            self.backing = self._backup(pose)
+        if self.backing is not None:
+            return self._back(pose, percept.step * dwa.dt)
+        at_rest = self.v == 0.0 and self.w == 0.0
         win = evaluate_window(dwa, task.robot, pose, (self.v, self.w), target, self.memory)
+        if win.choice is None and at_rest and dwa.recovery and self.episodes < model.RECOVERY_RETRIES:
+            self._begin_recovery(pose)  # at rest with no admissible velocity: no wait for the stall test
+            return self._spin(pose, percept.step * dwa.dt)
         self.v, self.w = win.command
         return self._step(pose, brake=win.choice is None)
+
+    def _begin_recovery(self, pose) -> None:
+        """Start a recovery: forget the memory within the sensing range, then spin (:meth:`_spin`)."""
+        self.memory.clear_around(pose[:2], self.task.robot.sensor_range)
+        self.spin, self.episodes = 0.0, self.episodes + 1
 
     def _step(self, pose, brake: bool = False, recovery: bool = False) -> Move:
         """The move of one period at the current ``(v, w)``: its arc, sub-sampled for the judge."""
@@ -467,15 +503,49 @@ class _Run:
             self.spin += self.w * dt
             if self.w == 0.0 or self.spin >= 2.0 * math.pi - 1e-9:
                 self.spin, self.t_best = None, t  # the test restarts; progress still counts from the best
+                self.looked = True
         return self._step(pose, recovery=True)
+
+    def _backup(self, pose) -> float | None:
+        """[m] how far to back up after a recovery's look, or None: a body length (two radii) if the robot
+        is inside its margin and the way straight back keeps ``radius + margin`` from every remembered
+        point behind the robot (a point ahead of it only recedes as it backs)."""
+        robot = self.task.robot
+        required = robot.radius + self.dwa.margin
+        if not float(self.memory.distance(pose[None, :2], required)[0]) < required:
+            return None
+        back = 2.0 * robot.radius
+        u = np.array([math.cos(pose[2]), math.sin(pose[2])])
+        rel = self.memory.points - pose[:2]
+        along = rel @ u  # <= 0 behind the robot
+        behind = rel[(along <= 0.0) & (np.hypot(rel[:, 0], rel[:, 1]) < back + required)]
+        k = np.clip(-(behind @ u), 0.0, back)  # the foot of each point on the way back
+        gap = np.hypot(behind[:, 0] + k * u[0], behind[:, 1] + k * u[1])
+        return None if (gap < required).any() else back
+
+    def _back(self, pose, t: float) -> Move:
+        """One period of the recovery's back-up: straight back at up to :data:`fahp.model.BACKUP_SPEED`,
+        accelerating and braking within ``a_max``; then at rest, the test restarted at ``t``."""
+        lim, dt = self.task.robot.limits, self.dwa.dt
+        speed = min(model.BACKUP_SPEED, math.sqrt(2.0 * lim.a_max * self.backing), -self.v + lim.a_max * dt)
+        speed = min(speed, self.backing / dt)
+        self.v, self.w = -speed, 0.0
+        self.backing -= speed * dt
+        if self.backing <= 1e-9 or speed <= 0.0:
+            self.backing, self.t_best = None, t
+        move = self._step(pose, recovery=True)
+        if self.backing is None:
+            self.v = 0.0
+        return move
 
     def _stalled(self, pose, t: float) -> bool:
         """The no-progress test after the step that ended at time ``t`` [s]."""
         d_goal = float(np.hypot(*(self.task.goal - pose[:2])))
         remaining, restart = (d_goal, False) if self.progress is None else self.progress(pose)
-        if restart:
-            self.best, self.t_best = math.inf, t
+        if restart:  # a new route: progress is measured along it from here, the clock runs on (Nav2's
+            self.best = remaining  # progress checker does not restart when the planner re-plans)
+            return t - self.t_best >= self.dwa.stall_time - 1e-9
         if remaining <= self.best - self.dwa.min_progress:
-            self.best, self.t_best, self.recovered = remaining, t, False
+            self.best, self.t_best = remaining, t
             return False
         return t - self.t_best >= self.dwa.stall_time - 1e-9

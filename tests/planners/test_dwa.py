@@ -329,19 +329,37 @@ def test_window_turns_towards_a_goal_behind():
     assert win.command[1] == pytest.approx(0.3)  # turn left, as fast as the window allows
 
 
-def test_window_point_inside_the_margin_brakes():
-    """A point 0.32 m behind the robot (inside radius + margin = 0.35 m): the robot may not drive on at
-    its current clearance (the rule that let a DWA under noise creep into walls); from rest no sample of
-    the window leaves the margin, so nothing is admissible and it brakes."""
+def test_window_inside_the_margin_admits_only_moves_that_leave_it():
+    """A point 0.32 m behind the robot (inside radius + margin = 0.35 m), from rest: driving ahead moves
+    away from it and out of the margin, so it is admissible; turning on the spot is not (it stays inside),
+    nor is any trajectory that comes nearer than 0.32 m."""
     pts = np.array([[-0.32, 0.0]])
     win = evaluate_window(DWA(), ROBOT, np.zeros(3), (0.0, 0.0), (10.0, 0.0), pts)
+    assert win.choice is not None and win.command[0] > 0
+    assert not win.admissible[win.v == 0.0].any()  # the first row: v = 0, turning on the spot
+    out = win.v * DWA().horizon > 0.03 + 1e-9  # fast enough to get 3 cm away within the horizon
+    assert win.admissible[out][:, win.omega == 0.0].all() and not win.admissible[~out][:, win.omega == 0.0].any()
+
+
+def test_window_inside_the_margin_never_comes_closer():
+    """A point 0.32 m ahead: every trajectory moving forwards comes closer to it before it can leave the
+    margin, so nothing is admissible and it brakes (the recovery backs it out)."""
+    pts = np.array([[0.32, 0.0]])
+    win = evaluate_window(DWA(), ROBOT, np.zeros(3), (0.0, 0.0), (10.0, 0.0), pts)
+    assert win.choice is None and not win.admissible.any() and win.command == (0.0, 0.0)
+
+
+def test_window_brakes_when_its_memory_says_it_touches():
+    """A point 0.2 m behind (nearer than the 0.3 m radius: a misplaced copy): the memory cannot be trusted
+    to lead it out, so nothing is admissible, whichever way it could drive."""
+    pts = np.array([[-0.2, 0.0]])
+    win = evaluate_window(DWA(), ROBOT, np.zeros(3), (0.0, 0.0), (10.0, 0.0), pts)
     assert win.choice is None and not win.admissible.any()
-    assert win.command == (0.0, 0.0)
 
 
-def test_window_inside_the_margin_admits_only_moves_that_leave_it():
-    """At 0.5 m/s, 0.349 m from a point behind it (1 mm inside the margin): driving straight on leaves the
-    margin at the first sample (0.05 m on), so it is admissible; from rest (the test above) nothing is."""
+def test_window_leaving_the_margin_at_speed():
+    """At 0.5 m/s, 0.349 m from a point behind it (1 mm inside the margin): driving straight on is
+    admissible."""
     pts = np.array([[-0.349, 0.0]])
     win = evaluate_window(DWA(), ROBOT, np.zeros(3), (0.5, 0.0), (10.0, 0.0), pts)
     straight = win.omega == 0.0

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from fahp.model import RECOVERY_RETRIES
 from fahp.planners import registry
 from fahp.planners.dwa import DWA
 from fahp.planners.subgoal import RECOVERY_TURNS, Planner
@@ -70,16 +71,39 @@ def _wall_ahead() -> World:
     return World("wall", (0, 0, 12, 12), (Rect(4.0, 1.0, 0.3, 10.0),), (2.5, 6.0, 0.0), (8.0, 6.0))
 
 
-def test_the_dwa_spins_once_before_it_stalls():
+def _spins(path) -> list:
+    """The total turn [rad] of each stretch of the path where the robot turns without moving."""
+    still = np.all(np.abs(np.diff(path[:, :2], axis=0)) < 1e-12, axis=1) & (np.diff(path[:, 2]) != 0)
+    turns, total = [], 0.0
+    for k, s in enumerate(still):
+        if s:
+            total += abs(float(np.diff(np.unwrap(path[k:k + 2, 2]))[0]))
+        elif total:
+            turns.append(total)
+            total = 0.0
+    return turns + ([total] if total else [])
+
+
+def test_the_dwa_spins_before_it_stalls():
+    """The plain DWA stalls in front of the wall. With recovery it spins a full turn in place, sees the way
+    round the wall's end, and gets there; stuck again, it spins again, at most RECOVERY_RETRIES times."""
     plain = run(_wall_ahead(), DWA())
     spun = run(_wall_ahead(), DWA(recovery=True))
     assert plain.status == spun.status == "stalled" and plain.recoveries == 0
-    k = np.flatnonzero(np.diff(spun.path[:, 2]) != 0)  # every period that turned
-    rec = spun.path[len(plain.path) - 1:len(plain.path) - 1 + spun.recoveries + 1]
-    assert np.ptp(rec[:, 0]) < 0.05 and np.ptp(rec[:, 1]) < 0.05  # in place, after braking
-    total = np.abs(np.diff(np.unwrap(rec[:, 2]))).sum()
-    assert total == pytest.approx(2 * math.pi, abs=0.05) and len(k) > 0
-    assert len(spun.path) > len(plain.path)
+    turns = [t for t in _spins(spun.path) if t > 1.0]
+    assert 1 <= len(turns) <= RECOVERY_RETRIES
+    assert turns == pytest.approx([2 * math.pi] * len(turns), abs=0.05)
+    assert spun.path[:, 0].max() > 4.0 > plain.path[:, 0].max()  # past the wall's face
+
+
+def test_the_dwa_backs_out_of_its_margin_after_the_look():
+    """A robot 0.32 m from a wall straight ahead (inside radius + margin): nothing forward is admissible, so it
+    recovers at once: a full turn in place, then a body length (0.6 m) straight back, the way behind free."""
+    w = World("close", (0, 0, 12, 12), (Rect(5.32, 1.0, 0.3, 10.0),), (5.0, 6.0, 0.0), (11.0, 6.0))
+    r = run(w, DWA(recovery=True), max_steps=400)
+    back = r.path[:, 0].min()
+    assert back == pytest.approx(5.0 - 0.6, abs=1e-6) and r.contact is None
+    assert _spins(r.path[:np.argmin(r.path[:, 0])])[0] == pytest.approx(2 * math.pi, abs=0.05)
 
 
 @pytest.mark.parametrize("name", ["fahp_safe", "fahp+route", "ahp+route", "dwa+route"])
@@ -93,3 +117,18 @@ def test_the_safe_and_route_planners_recover_and_clear(name):
 def test_the_papers_rows_and_the_plain_dwa_do_not(name):
     p = registry.build(name)
     assert not p.recovery and not p.clearing
+
+
+def test_a_re_plan_does_not_restart_the_no_progress_clock():
+    """A route that is re-planned every period, the robot not moving along it: Nav2's progress checker does not
+    restart when the planner re-plans, nor does the DWA's; it stalls after stall_time as without re-plans."""
+    from fahp.planners import dwa as dwa_module
+    from fahp.sim.loop import _task
+
+    w = _wall_ahead()
+    planner = DWA()
+    mind = dwa_module._Run(planner, _task(w, planner, np.array(w.start), np.array(w.goal)), None,
+                           lambda pose: (5.0, True))
+    pose = np.array(w.start)
+    stalled = [t for t in np.arange(1, 200) * planner.dt if mind._stalled(pose, t)]
+    assert stalled[0] == pytest.approx(planner.stall_time)
