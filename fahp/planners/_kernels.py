@@ -5,7 +5,8 @@ Every kernel is :data:`fahp.compiled.jit` (no fastmath: each operation is the
 one written, in the order written) and calls compiled functions of this module
 only, which keeps numba's on-disk cache valid. Each docstring names the numpy
 expression it gives bit for bit; the numpy (or scipy) references the tests hold
-the kernels to (:func:`rollout_reference`, :func:`components_reference`, ...) live here too.
+the kernels to (:func:`rollout_reference`, :func:`stamp_reference`, ...) live here too, or
+beside their module's main path.
 """
 
 from __future__ import annotations
@@ -129,10 +130,8 @@ def blocked(xy, required, state, answers, gx0, gy0, cell, pts, head, nxt, bx0, b
 
 @jit
 def beams_through(px, py, th, a0, res, beams, rmax, ranges, tol, pts, head, nxt, bx0, by0, size, drop):
-    """:func:`beams_through_reference`'s flags into ``drop`` (False on entry), reading only the buckets within
-    ``rmax`` of ``(px, py)``; returns how many it set. Per point its distance and bearing, the nearest beam
-    ``rint((rel - a0) / res)`` and that beam's reading, with the reference's operations (Python's float
-    ``%`` is numpy's ``mod``)."""
+    """:func:`fahp.planners.memory.beams_through_reference`'s flags into ``drop`` (False on entry), by its
+    operations (Python's float ``%`` is numpy's ``mod``), reading the buckets within ``rmax`` only; returns how many."""
     nbx, nby = head.shape
     i0, i1 = bucket_span(px - rmax, px + rmax, bx0, size, nbx)
     j0, j1 = bucket_span(py - rmax, py + rmax, by0, size, nby)
@@ -156,20 +155,6 @@ def beams_through(px, py, th, a0, res, beams, rmax, ranges, tol, pts, head, nxt,
                             count += 1
                 k = nxt[k]
     return count
-
-
-def beams_through_reference(px, py, th, a0, res, beams, rmax, ranges, tol, pts) -> np.ndarray:
-    """Whether a beam of the scan ``ranges`` (taken at ``(px, py, th)``, beam 0 at ``a0``, ``res`` apart)
-    passed each point ``pts`` (M, 2): within ``rmax`` and the field of view, the beam nearest its bearing
-    has an echo (below ``rmax``) farther than the point by more than ``tol``
-    (:meth:`fahp.planners.memory.PointMap.clear_beams`)."""
-    dx, dy = pts[:, 0] - px, pts[:, 1] - py
-    d = np.hypot(dx, dy)
-    rel = (np.arctan2(dy, dx) - th + math.pi) % (2 * math.pi) - math.pi
-    beam = np.rint((rel - a0) / res).astype(np.int64)
-    seen = (beam >= 0) & (beam < beams) & (d < rmax)
-    r = np.where(seen, ranges[np.clip(beam, 0, beams - 1)], 0.0)
-    return seen & (r < rmax * (1.0 - 1e-12)) & (r > d + tol)
 
 
 @jit
@@ -688,7 +673,7 @@ def union(parent, pairs):
 @jit
 def labels(parent, label):
     """Number the sets of the union-find ``parent`` (built by :func:`union`) into ``label``; returns their
-    number. Sets are numbered in the order of their smallest nodes, as :func:`components_reference`
+    number. Sets are numbered in the order of their smallest nodes, as :func:`fahp.planners.route.components_reference`
     (scipy's ``connected_components``) numbers the components of the graph of the pairs."""
     count = 0
     for i in range(parent.shape[0]):
@@ -876,33 +861,6 @@ def window_score_reference(vf, nw, dt, n_h, first, brake_free, v_brake, a_max, b
         score = np.where(admissible, g, -np.inf)
         best = int(np.argmax(score))
     return best, dist, admissible, heading, clear, vel, score
-
-
-def route_project_reference(points, edges, s, xy, s_min=0.0, s_max=np.inf) -> float:
-    """:func:`route_project` in numpy (:meth:`fahp.planners.route.Route.project` of a checked window)."""
-    xy = np.asarray(xy, dtype=float)
-    s_max = min(s_max, float(s[-1]))
-    s_min = min(max(s_min, 0.0), s_max)
-    length = np.diff(s)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.where(length > 0, ((xy - points[:-1]) * edges).sum(axis=1) / length**2, 0.0)
-    lo, hi = np.maximum(s[:-1], s_min), np.minimum(s[1:], s_max)
-    ok = lo <= hi
-    foot = np.clip(s[:-1] + np.clip(t, 0.0, 1.0) * length, lo, hi)[ok]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        frac = np.where(length[ok] > 0, (foot - s[:-1][ok]) / length[ok], 0.0)
-    pts = points[:-1][ok] + frac[:, None] * edges[ok]
-    return float(foot[int(np.argmin(np.hypot(*(pts - xy).T)))])
-
-
-def components_reference(n: int, pairs: np.ndarray) -> tuple[int, np.ndarray]:
-    """:func:`union` of ``n`` single nodes then :func:`labels`, by scipy: ``connected_components`` of the undirected graph of ``pairs``."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    return connected_components(graph, directed=False)
 
 
 def capsules_blocked_reference(px, py, c, s, rho, r0, kappa, points) -> np.ndarray:

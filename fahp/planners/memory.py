@@ -22,7 +22,7 @@ from scipy.spatial import cKDTree
 
 from . import _kernels
 
-__all__ = ["PointMap", "hit_points"]
+__all__ = ["PointMap", "hit_points", "beams_through_reference"]
 
 
 def hit_points(pose, ranges, lrf) -> np.ndarray:
@@ -390,3 +390,17 @@ class PointMap:
         pm._init_buckets(lo, hi)
         pm._store(pts)
         return pm
+
+
+def beams_through_reference(px, py, th, a0, res, beams, rmax, ranges, tol, pts) -> np.ndarray:
+    """Whether a beam of the scan ``ranges`` (taken at ``(px, py, th)``, beam 0 at ``a0``, ``res`` apart)
+    passed each point ``pts`` (M, 2): within ``rmax`` and the field of view, the beam nearest its bearing
+    has an echo (below ``rmax``) farther than the point by more than ``tol``
+    (:meth:`fahp.planners.memory.PointMap.clear_beams`)."""
+    dx, dy = pts[:, 0] - px, pts[:, 1] - py
+    d = np.hypot(dx, dy)
+    rel = (np.arctan2(dy, dx) - th + math.pi) % (2 * math.pi) - math.pi
+    beam = np.rint((rel - a0) / res).astype(np.int64)
+    seen = (beam >= 0) & (beam < beams) & (d < rmax)
+    r = np.where(seen, ranges[np.clip(beam, 0, beams - 1)], 0.0)
+    return seen & (r < rmax * (1.0 - 1e-12)) & (r > d + tol)

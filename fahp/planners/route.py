@@ -35,7 +35,8 @@ from .shortest import shortest_path
 from .subgoal import Planner
 
 __all__ = ["LOOKAHEAD", "ROUTE_MARGIN", "MAP_MATCH", "SEEN_CELL", "ROUTE_PERIOD", "plan_route", "Route", "unexplained",
-           "point_obstacles", "SeenClusters", "RouteFollower", "RoutePlanner", "route_planner"]
+           "point_obstacles", "SeenClusters", "RouteFollower", "RoutePlanner", "route_planner",
+           "route_project_reference", "components_reference"]
 
 #: Look-ahead of the carrot, in sensing ranges beyond the robot's projection on the route.
 LOOKAHEAD = 1.0
@@ -416,3 +417,30 @@ class RoutePlanner:
             return follower.route.length - follower.route.project(pose[:2], follower.s, follower.s + 2 * r_s), restart
 
         return self.local.start(task, sense=sense, progress=progress)
+
+
+def route_project_reference(points, edges, s, xy, s_min=0.0, s_max=np.inf) -> float:
+    """:func:`fahp.planners._kernels.route_project` in numpy (:meth:`fahp.planners.route.Route.project` of a checked window)."""
+    xy = np.asarray(xy, dtype=float)
+    s_max = min(s_max, float(s[-1]))
+    s_min = min(max(s_min, 0.0), s_max)
+    length = np.diff(s)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(length > 0, ((xy - points[:-1]) * edges).sum(axis=1) / length**2, 0.0)
+    lo, hi = np.maximum(s[:-1], s_min), np.minimum(s[1:], s_max)
+    ok = lo <= hi
+    foot = np.clip(s[:-1] + np.clip(t, 0.0, 1.0) * length, lo, hi)[ok]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(length[ok] > 0, (foot - s[:-1][ok]) / length[ok], 0.0)
+    pts = points[:-1][ok] + frac[:, None] * edges[ok]
+    return float(foot[int(np.argmin(np.hypot(*(pts - xy).T)))])
+
+
+def components_reference(n: int, pairs: np.ndarray) -> tuple[int, np.ndarray]:
+    """:func:`fahp.planners._kernels.union` of ``n`` single nodes then ``labels``, by scipy: ``connected_components`` of the undirected graph of ``pairs``."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fahp.planners.memory import PointMap
+from fahp.planners.memory import PointMap, beams_through_reference
 from fahp.sim.robot import LRF
 from tests.pointsets import brute_distance, wall_points
 
@@ -110,7 +110,7 @@ def test_the_compiled_clearing_flags_the_references_points(seed, n_points):
     ranges = np.where(rng.random(LRF2.beams) < 0.2, LRF2.range, rng.uniform(0.1, 2.0, LRF2.beams))
     args = (float(pose[0]), float(pose[1]), float(pose[2]), float(LRF2.relative_angles[0]), float(LRF2.resolution),
             LRF2.beams, LRF2.range, ranges, 0.07)
-    want = _kernels.beams_through_reference(*args, pm.points)
+    want = beams_through_reference(*args, pm.points)
     drop = np.zeros(len(pm.points), dtype=bool)
     n = _kernels.beams_through(*args, pm._buf, pm._head, pm._next, *pm._bucket_origin, pm._bucket, drop)
     assert np.array_equal(drop, want) and n == int(want.sum())

@@ -12,6 +12,7 @@ from fahp.experiments.factory import load_factory
 from fahp.experiments.generate import generate_world
 from fahp.model import MAP_KINDS
 from fahp.planners import _kernels as K
+from fahp.planners import route
 from fahp.planners.dwa import DWA
 from fahp.planners.memory import hit_points
 from fahp.planners.route import (
@@ -171,7 +172,7 @@ def test_clusters_are_numbered_by_their_first_point_as_scipy_numbers_components(
     label = np.empty(5, dtype=np.int64)
     assert K.labels(parent, label) == 3
     assert label.tolist() == [0, 1, 1, 0, 2]
-    n, want = K.components_reference(5, np.array([[3, 0], [2, 1]]))
+    n, want = route.components_reference(5, np.array([[3, 0], [2, 1]]))
     assert n == 3 and want.tolist() == label.tolist()
 
 
@@ -183,7 +184,7 @@ def test_union_find_labels_equal_scipy_connected_components(case):
     K.union(parent, pairs)
     label = np.empty(n, dtype=np.int64)
     count = K.labels(parent, label)
-    want_count, want = K.components_reference(n, pairs)
+    want_count, want = route.components_reference(n, pairs)
     assert count == want_count and label.tolist() == want.tolist()
     assert all(parent[i] <= i for i in range(n))  # a root is its set's smallest node
 
@@ -202,7 +203,7 @@ def _hulls_reference(pts, link):
 
     from fahp.sim.shapes import Polygon
 
-    n, label = K.components_reference(len(pts), cKDTree(pts).query_pairs(link, output_type="ndarray"))
+    n, label = route.components_reference(len(pts), cKDTree(pts).query_pairs(link, output_type="ndarray"))
     corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * 0.01
     out = []
     for k in range(n):
@@ -311,7 +312,7 @@ def test_projection_is_the_numpy_formulation_bit_for_bit():
         xy = (rng.uniform(-25, 25, 2), np.round(rng.uniform(-20, 20, 2)), pts[rng.integers(len(pts))])[case % 3]
         s_min = float(rng.uniform(-1, r.length + 1)) if case % 2 else 0.0
         s_max = max(s_min, 0.0) + float(rng.choice([np.inf, rng.uniform(0, 8), 0.0]))
-        got, want = r.project(xy, s_min, s_max), K.route_project_reference(r.points, r.edges, r.s, xy, s_min, s_max)
+        got, want = r.project(xy, s_min, s_max), route.route_project_reference(r.points, r.edges, r.s, xy, s_min, s_max)
         assert got == want and np.signbit(got) == np.signbit(want)
 
 
