@@ -135,16 +135,19 @@ ARRIVAL_TOLERANCE = 0.25
 
 #: [m] the clearance beyond its radius a planner may demand from what it senses (``Planner(margin=)``; 0
 #: for the paper's rows): a bound of how far a point of the scan a move is checked on can lie nearer
-#: the move than it reads at ``typical`` noise, three times the range scatter plus the systematic range
-#: error, 3 x 0.012 + 0.03 = 0.066 m. The pose estimate's error does not enter: the move is commanded
-#: in the frame the scan was read in and executed from the pose it was taken at, and every point a
-#: straight move can touch lies ahead of the robot, within that scan's field of view. Along the move,
-#: :data:`STRETCH` and the move cut back to the reach cover the rest (docs/noise.md). Revised from
-#: 0.15 m (which added the pose and heading errors) after the study showed the narrow passages closed.
-MARGIN = 0.07
+#: the move than it reads at ``typical`` noise. The range error, three times the scatter plus the
+#: systematic error, 3 x 0.012 + 0.03 = 0.066 m; and the heading drift while driving, which bends a
+#: straight move sideways by ``k s**2 / 2`` at arc length ``s``: 0.0125 rad/m over the 1.6 m of the
+#: longest move, 0.016 m. Together 0.082 m, rounded up. The pose estimate's own error does not enter: the
+#: move is commanded in the frame the scan was read in and executed from the pose it was taken at, and
+#: every point a straight move can touch lies ahead of the robot, within that scan's field of view.
+#: Along the move, :data:`STRETCH` and the move cut back to the reach cover the rest (docs/noise.md).
+#: Revised from 0.15 m (which added the pose and heading errors) after the study showed the narrow
+#: passages closed, then from 0.07 m when the levels gained drift.
+MARGIN = 0.085
 
 #: [-] the relative length error of a move that a planner demanding a margin allows for: 3 sigma plus the
-#: bias of ``typical``'s length error, 3 x 0.01 + 0.015. Its candidates lie ``1 + STRETCH`` times nearer
+#: bias of ``typical``'s length error, 3 x 0.01 + 0.015 (drift bends a move, it does not stretch it). Its candidates lie ``1 + STRETCH`` times nearer
 #: than :func:`candidate_reach`, so that a move stretched that much still ends with its body inside
 #: what the scan facing it has seen reliably (docs/noise.md).
 STRETCH = 0.045

@@ -110,14 +110,17 @@ class Noise:
 
 
 #: The named levels (docs/noise.md): ``typical`` from a SICK LMS1xx's typical statistical and systematic
-#: range errors, published indoor AMR localisation accuracy and Stage's default odometry error; ``harsh``
-#: about three times that (dark or shiny targets, feature-poor aisles, slippery floors).
+#: range errors, published indoor AMR localisation accuracy, Stage's default odometry error and a 0.5 %
+#: wheel-diameter mismatch; ``harsh`` about three times that (dark or shiny targets, feature-poor aisles,
+#: slippery floors, worn wheels). Both estimate the pose by odometry corrected every :data:`UPDATE`.
 LEVELS = {
     "none": Noise(),
     "typical": Noise(range_sigma=0.012, dropout=0.01, range_bias=0.03, pose_sigma=0.03, heading_sigma=0.02,
-                     pose_tau=2.0, speed_sigma=0.01, turn_sigma=0.02, speed_bias=0.015, turn_bias=0.025),
+                     speed_sigma=0.01, turn_sigma=0.02, speed_bias=0.015, turn_bias=0.025, estimator="odometry",
+                     drift=0.0125, match_sigma=0.005, match_heading=0.001, object_dropout=0.01),
     "harsh": Noise(range_sigma=0.036, dropout=0.05, range_bias=0.04, pose_sigma=0.10, heading_sigma=0.06,
-                   pose_tau=5.0, speed_sigma=0.03, turn_sigma=0.06, speed_bias=0.045, turn_bias=0.075),
+                   speed_sigma=0.03, turn_sigma=0.06, speed_bias=0.045, turn_bias=0.075, estimator="odometry",
+                   drift=0.0375, match_sigma=0.015, match_heading=0.003, object_dropout=0.03),
 }
 
 _FIELDS = tuple(f.name for f in fields(Noise))
@@ -215,8 +218,8 @@ class Channel:
         """
         n = self.noise
         if n.estimator == "odometry":
-            if self._odom is None:
-                self._odom = _wrap(pose + self._error)
+            if self._odom is None:  # a localiser's first fix; without a map the start is the frame's origin
+                self._odom = _wrap(pose + self._error) if self.knows_map else pose.astype(float).copy()
                 self._fix = (pose.copy(), self._odom.copy())
             elif self._since[0] >= UPDATE[0] or self._since[1] >= UPDATE[1]:
                 if self.knows_map:

@@ -236,11 +236,15 @@ def test_scan_matching_error_grows_as_a_random_walk_and_the_map_bounds_it():
     assert np.std(ends) == pytest.approx(0.03, rel=0.2)
 
 
-def test_the_existing_levels_are_untouched_by_the_odometry_fields():
-    assert all(level.estimator == "stationary" and level.drift == 0.0 and level.object_dropout == 0.0
-               for level in LEVELS.values())
-    n = parse_noise("typical,estimator=odometry,drift=0.01,object_dropout=0.1")
-    assert (n.estimator, n.drift, n.object_dropout, n.range_sigma) == ("odometry", 0.01, 0.1, 0.012)
+def test_the_named_levels_estimate_by_odometry_with_drift_and_vanishing_objects():
+    """Both noisy levels dead-reckon with a heading drift and lose whole objects, harsh three times typical;
+    a level can still be turned back to the stationary estimate."""
+    typical, harsh = LEVELS["typical"], LEVELS["harsh"]
+    assert typical.estimator == harsh.estimator == "odometry" and LEVELS["none"].none
+    assert (typical.drift, typical.object_dropout) == (0.0125, 0.01)
+    assert harsh.drift == pytest.approx(3 * typical.drift) and harsh.match_sigma == pytest.approx(3 * typical.match_sigma)
+    n = parse_noise("typical,estimator=stationary,drift=0.01,object_dropout=0.1")
+    assert (n.estimator, n.drift, n.object_dropout, n.range_sigma) == ("stationary", 0.01, 0.1, 0.012)
     with pytest.raises(ValueError, match="estimator must be one of"):
         parse_noise("estimator=kalman")
     with pytest.raises(ValueError, match="object_dropout must be < 1"):
@@ -256,3 +260,13 @@ def test_a_vanished_obstacle_is_not_in_the_scan():
     seen = run(w, registry.build("fahp"))
     blind = run(w, registry.build("fahp"), noise="object_dropout=0.999", noise_seed=1)
     assert seen.status == "reached" and blind.status == "collision"
+
+
+def test_without_a_map_the_start_is_the_frame():
+    """A planner without a map starts at the origin of its own frame, its start pose (the goal is given in
+    it); a localiser's first fix is off by a draw of its accuracy."""
+    pose = np.array([3.0, 4.0, 0.5])
+    n = LEVELS["typical"]
+    assert np.array_equal(Channel(n, 7, knows_map=False).estimate(pose, 0.0), pose)
+    fix = Channel(n, 7, knows_map=True).estimate(pose, 0.0)
+    assert 0 < np.hypot(*(fix[:2] - pose[:2])) < 0.2
