@@ -28,7 +28,7 @@ from ..sim.shapes import World
 from . import metrics
 from .parallel import ordered_map
 
-__all__ = ["MEASURES", "SAFETY_MEASURE", "SAFER_LARGER", "JUDGEABLE", "LENGTH_TIE", "PAPER_METHODS", "Claim", "CLAIMS", "CI_SEED", "run_placements",
+__all__ = ["difference_interval", "MEASURES", "SAFETY_MEASURE", "SAFER_LARGER", "JUDGEABLE", "LENGTH_TIE", "PAPER_METHODS", "Claim", "CLAIMS", "CI_SEED", "run_placements",
            "summarise", "claim_verdicts", "holds_interval", "claims", "reach_rows", "CLAIM_COLUMNS"]
 
 #: Columns of :func:`run_placements` summarised by :func:`summarise`; units in the name.
@@ -298,7 +298,7 @@ CLAIM_COLUMNS = ("world", "claim", "measure", "n", "n_both_reached", "subject_re
                  "holds_fraction", "ci_low", "ci_high", "n_unreached", "n_distinct", "judgeable")
 
 
-def _difference_interval(d, groups, confidence: float, seed: int = CI_SEED) -> tuple[float, float]:
+def difference_interval(d, groups, confidence: float, seed: int = CI_SEED) -> tuple[float, float]:
     """95 % interval of the mean of paired differences ``d`` in {-1, 0, 1}: a cluster bootstrap over
     ``groups`` (as :func:`holds_interval`); when every difference is the same, that value widened by the
     Wilson bound of "0 of the groups" on each side (no resample can move it, a finite sample can)."""
@@ -403,7 +403,7 @@ def reach_rows(df: pd.DataFrame, claim_list: Iterable[Claim] = CLAIMS, confidenc
             if missing:
                 raise ValueError(f"reach comparison needs methods {missing}, absent from the table")
             d = reached[s].astype(int) - reached[o].astype(int)
-            lo, hi = _difference_interval(d.to_numpy(), _outcome_groups(g, [s, o]).reindex(d.index).to_numpy(),
+            lo, hi = difference_interval(d.to_numpy(), _outcome_groups(g, [s, o]).reindex(d.index).to_numpy(),
                                           confidence)
             rows.append({"world": world, "claim": f"{s} reaches more often than {o}", "subject": s, "other": o,
                          "n": int(d.size), "subject_reached": int(reached[s].sum()), "other_reached": int(reached[o].sum()),

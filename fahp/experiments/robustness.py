@@ -76,10 +76,10 @@ def run_one(task) -> dict:
     return run_row(level, seed, index, world, label, registry.build(name, **options))
 
 
-def run_row(level: str, seed: int, index: int, world, label: str, planner) -> dict:
+def run_row(level: str, seed: int, index: int, world, label: str, planner, noise_base: int = 0) -> dict:
     """One run of ``planner`` (labelled ``label``) at noise ``level`` and seed ``seed`` on the study's world
-    ``index`` -> one row of :data:`COLUMNS` (the noise seed is :func:`noise_seed`)."""
-    r = run(world, planner, noise=level, noise_seed=noise_seed(index, seed))
+    ``index`` -> one row of :data:`COLUMNS` (the noise seed is ``noise_base`` + :func:`noise_seed`)."""
+    r = run(world, planner, noise=level, noise_seed=int(noise_base) + noise_seed(index, seed))
     radius = world.robot.radius
     return {
         "level": level, "seed": seed, "world_index": index, "world": world.name,

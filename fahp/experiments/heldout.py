@@ -1,0 +1,205 @@
+"""The pre-registered held-out test (notebook 11): a protocol committed before its runs, then run once.
+
+:func:`load_protocol` reads and checks a protocol file (``data/protocols/heldout.json``):
+its worlds (placements of each hall and generated worlds, from seeds never used for
+choosing), its noise levels and seeds, its planners (the study's and the ablation's
+labels) and its claims, each with a metric and a decision rule. :func:`run_heldout`
+runs every (level, seed, world, planner) task into the study's columns
+(:data:`fahp.experiments.robustness.COLUMNS`); ``python -m fahp.experiments.heldout``
+writes ``data/results/heldout.csv``. :func:`verdicts` applies the protocol's rules to
+the runs: a rate, or a paired difference between two planners on the same worlds, seeds
+and noise, each with a 95 % interval resampled by world (cluster bootstrap,
+:func:`fahp.experiments.placements.difference_interval`); :data:`RULES` says what each
+rule decides. Nothing here chooses anything: a change after the runs needs a new
+protocol with a new base seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+import pandas as pd
+
+from .. import paths, validate
+from ..planners import registry
+from . import ablation, factory, generate, placements, robustness
+from .parallel import ordered_map
+
+__all__ = ["PROTOCOL", "CSV", "RULES", "METRICS", "load_protocol", "heldout_worlds", "build", "heldout_tasks",
+           "run_heldout", "verdicts"]
+
+PROTOCOL = paths.DATA / "protocols" / "heldout.json"
+CSV = paths.RESULTS / "heldout.csv"
+METRICS = ("reached", "collision")  #: the 0/1 columns a claim may be about
+
+#: rule -> what it decides, from the 95 % by-world interval of a rate ``p`` or of the paired difference
+#: ``d = a - b``: "holds", "fails" or "undecided".
+RULES = {
+    "below": "rate: holds if the interval's top is below `bound`, fails if its bottom is at or above it",
+    "at_least": "rate: holds if the rate is at least `bound`, else fails (the interval is reported beside it)",
+    "more": "difference: holds if the interval lies above 0, fails if it lies below 0",
+    "no_more": "difference: fails if the interval lies above 0, else holds",
+    "alike": "difference: holds if the interval lies within +-`bound`, fails if it excludes 0",
+}
+
+
+def _planner_labels() -> dict:
+    return {**{k: "study" for k in robustness.PLANNERS}, **{k: "ablation" for k in ablation.VARIANTS}}
+
+
+def load_protocol(path=PROTOCOL) -> dict:
+    """The protocol at ``path``, checked: every field :func:`run_heldout` and :func:`verdicts` read.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, for a missing or malformed one, an unknown level, planner, metric or rule.
+    """
+    with open(path, encoding="utf-8") as fh:
+        p = json.load(fh)
+    try:
+        w, n, claims = p["worlds"], p["noise"], p["claims"]
+        halls, seeds = w["placements"]["halls"], w["placements"]["seeds"]
+        gen = w["generated"]
+        levels, noise_seeds, base = n["levels"], n["seeds"], n["seed_base"]
+        planners = p["planners"]
+    except (KeyError, TypeError) as e:
+        raise ValueError(f"protocol {path}: missing field {e}") from None
+    for hall in halls:
+        if hall not in factory.PLACEMENT_WORLDS:
+            raise ValueError(f"protocol: unknown hall {hall!r}; choose from {list(factory.PLACEMENT_WORLDS)}")
+    if len(seeds) != 2 or seeds[0] >= seeds[1]:
+        raise ValueError(f"protocol: placements.seeds must be [first, stop), got {seeds!r}")
+    for key in ("n", "dense", "base_seed"):
+        validate.integer(gen.get(key), f"worlds.generated.{key}", minimum=0)
+    for level in levels:
+        if level not in robustness.LEVELS:
+            raise ValueError(f"protocol: unknown noise level {level!r}; choose from {robustness.LEVELS}")
+    if not noise_seeds:
+        raise ValueError("protocol: noise.seeds is empty")
+    validate.integer(base, "noise.seed_base", minimum=0)
+    known = _planner_labels()
+    for label in planners:
+        if label not in known:
+            raise ValueError(f"protocol: unknown planner {label!r}; choose from {list(known)}")
+    for c in claims:
+        if c.get("rule") not in RULES:
+            raise ValueError(f"protocol: claim {c.get('id')!r} has rule {c.get('rule')!r}; choose from {list(RULES)}")
+        if c.get("metric") not in METRICS:
+            raise ValueError(f"protocol: claim {c.get('id')!r} has metric {c.get('metric')!r}; choose from {METRICS}")
+        for who in [c.get("planner"), c.get("a"), c.get("b")]:
+            if who is not None and who not in planners:
+                raise ValueError(f"protocol: claim {c.get('id')!r} names {who!r}, not one of the protocol's planners")
+        for level in c.get("levels", []):
+            if level not in levels:
+                raise ValueError(f"protocol: claim {c.get('id')!r} names level {level!r}, not one of the protocol's")
+    return p
+
+
+def heldout_worlds(protocol: dict) -> list:
+    """``(index, world)`` pairs: the placements of each hall for the protocol's seeds, then its generated
+    worlds (:func:`fahp.experiments.generate.default_worlds` from its base seed)."""
+    w = protocol["worlds"]
+    first, stop = w["placements"]["seeds"]
+    places = [factory.PLACEMENT_WORLDS[hall](s) for hall in w["placements"]["halls"] for s in range(first, stop)]
+    g = w["generated"]
+    return list(enumerate(places + generate.default_worlds(g["n"], g["base_seed"], g["dense"])))
+
+
+def build(label: str):
+    """The planner labelled ``label``: a row of the study (:data:`fahp.experiments.robustness.PLANNERS`) or
+    a variant of the ablation (:data:`fahp.experiments.ablation.VARIANTS`)."""
+    if label in robustness.PLANNERS:
+        name, options = robustness.PLANNERS[label]
+        return registry.build(name, **options)
+    return ablation.build(label)
+
+
+def heldout_tasks(protocol: dict, worlds=None) -> list:
+    """``(level, seed, world index, world, planner)`` in the study's order (level, seed, world, planner);
+    ``none`` runs the first seed only."""
+    worlds = heldout_worlds(protocol) if worlds is None else worlds
+    seeds = protocol["noise"]["seeds"]
+    return [(level, s, i, w, p) for level in protocol["noise"]["levels"] for s in (seeds[:1] if level == "none" else seeds)
+            for i, w in worlds for p in protocol["planners"]]
+
+
+def run_heldout(protocol: dict, worlds=None, processes: int = 2, progress=None) -> pd.DataFrame:
+    """Every task of :func:`heldout_tasks`: one row each, in its order, whatever the number of processes."""
+    base = protocol["noise"]["seed_base"]
+
+    def one(task):
+        level, seed, index, world, label = task
+        return robustness.run_row(level, seed, index, world, label, build(label), noise_base=base)
+
+    tasks = heldout_tasks(protocol, worlds)
+    order = sorted(range(len(tasks)), key=lambda k: 0 if tasks[k][4].startswith("DWA") else 1)  # long first
+    return pd.DataFrame(ordered_map(one, tasks, processes, order=order, progress=progress), columns=robustness.COLUMNS)
+
+
+def _rate(g: pd.DataFrame, metric: str) -> tuple[float, float, float]:
+    x = g[metric].to_numpy(dtype=float)
+    lo, hi = placements.holds_interval(x, groups=g.world_index.to_numpy())
+    return float(x.mean()), lo, hi
+
+
+def _difference(df: pd.DataFrame, a: str, b: str, level: str, metric: str) -> tuple[float, float, float]:
+    key = ["seed", "world_index"]
+    pa = df[(df.planner == a) & (df.level == level)].set_index(key)[metric].astype(float)
+    pb = df[(df.planner == b) & (df.level == level)].set_index(key)[metric].astype(float)
+    d = (pa - pb.reindex(pa.index)).dropna()
+    lo, hi = placements.difference_interval(d.to_numpy(), d.index.get_level_values("world_index").to_numpy(), 0.95)
+    return float(d.mean()), lo, hi
+
+
+def verdicts(df: pd.DataFrame, protocol: dict) -> pd.DataFrame:
+    """One row per claim and level: the estimate (a rate, or the mean paired difference ``a - b``), its 95 %
+    interval by world, and the verdict of the claim's rule (:data:`RULES`)."""
+    rows = []
+    for c in protocol["claims"]:
+        rule, metric, bound = c["rule"], c["metric"], c.get("bound", 0.0)
+        for level in c["levels"]:
+            if rule in ("below", "at_least"):
+                est, lo, hi = _rate(df[(df.planner == c["planner"]) & (df.level == level)], metric)
+                verdict = ("holds" if hi < bound else "fails" if lo >= bound else "undecided") if rule == "below" else (
+                    "holds" if est >= bound else "fails")
+            else:
+                est, lo, hi = _difference(df, c["a"], c["b"], level, metric)
+                if rule == "more":
+                    verdict = "holds" if lo > 0 else "fails" if hi < 0 else "undecided"
+                elif rule == "no_more":
+                    verdict = "fails" if lo > 0 else "holds"
+                else:
+                    verdict = "holds" if -bound <= lo and hi <= bound else "fails" if lo > 0 or hi < 0 else "undecided"
+            rows.append({"claim": c["id"], "statement": c["statement"], "level": level, "metric": metric, "rule": rule,
+                         "estimate [%]": 100 * est, "CI low [%]": 100 * lo, "CI high [%]": 100 * hi, "verdict": verdict})
+    return pd.DataFrame(rows)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="the pre-registered held-out test -> data/results/heldout.csv")
+    ap.add_argument("--protocol", default=str(PROTOCOL))
+    ap.add_argument("--processes", type=int, default=2)
+    ap.add_argument("--out", default=str(CSV))
+    args = ap.parse_args(argv)
+    protocol = load_protocol(args.protocol)
+    total, began = len(heldout_tasks(protocol)), time.monotonic()
+
+    def log(it):  # a line per 500 runs on stderr
+        for k, row in enumerate(it, 1):
+            if k % 500 == 0 or k == total:
+                print(f"{k}/{total} runs, {(time.monotonic() - began) / 60:.1f} min", file=sys.stderr, flush=True)
+            yield row
+
+    df = run_heldout(protocol, processes=args.processes, progress=log)
+    df.to_csv(args.out, index=False, float_format="%.6f")
+    print(robustness.summary(df).round(3).to_string())
+    print(verdicts(df, protocol).round(2).to_string())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
