@@ -279,10 +279,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         ranges = None
         if planner.senses:
             missing = channel.missing(len(world.obstacles)) if channel is not None else None
-            seen_world = world if missing is None or not missing.any() else World(
-                world.name, world.bounds, tuple(ob for ob, gone in zip(world.obstacles, missing) if not gone),
-                world.start, world.goal, world.robot)
-            ranges = scan(seen_world, pose, robot.sensor)
+            ranges = scan(world, pose, robot.sensor, missing=missing)
         if channel is not None:
             ranges = None if ranges is None else channel.ranges(ranges, robot.sensor.range)
         tic, tic_cpu = time.perf_counter(), time.process_time()

@@ -112,7 +112,7 @@ def _check_pose_free(world: World, x: float, y: float) -> None:
         raise ValueError(f"the pose ({x:g}, {y:g}) is {where}; cannot scan from there")
 
 
-def scan(world: World, pose, sensor: LRF | None = None) -> np.ndarray:
+def scan(world: World, pose, sensor: LRF | None = None, missing=None) -> np.ndarray:
     """Range reading of every LRF beam by exact ray casting.
 
     Each beam of :func:`beam_angles` is cast against every segment
@@ -129,6 +129,9 @@ def scan(world: World, pose, sensor: LRF | None = None) -> np.ndarray:
         Robot pose ``(x, y, heading)`` [m, m, rad].
     sensor : LRF, optional
         The sensor; default ``world.robot.sensor`` (its range r_s is the maximum reading).
+    missing : array_like of bool, optional
+        One flag per obstacle: the obstacles this scan does not see (the beams read what lies behind
+        them), the readings of the world without them, bit for bit.
 
     Returns
     -------
@@ -145,8 +148,8 @@ def scan(world: World, pose, sensor: LRF | None = None) -> np.ndarray:
     Raises
     ------
     ValueError
-        If the pose is not three finite numbers, or the pose is inside an
-        obstacle or outside the bounds.
+        If the pose is not three finite numbers, the pose is inside an
+        obstacle or outside the bounds, or ``missing`` does not hold one flag per obstacle.
     TypeError
         If ``sensor`` is not an :class:`LRF`.
     """
@@ -157,8 +160,17 @@ def scan(world: World, pose, sensor: LRF | None = None) -> np.ndarray:
         raise TypeError(f"sensor must be an LRF, got {type(sensor).__name__}")
     rs = sensor.range
     _check_pose_free(world, x, y)
+    seen = None
+    if missing is not None:
+        missing = np.asarray(missing, dtype=bool)
+        if missing.shape != (len(world.obstacles),):
+            raise ValueError(f"missing must hold one flag per obstacle, shape ({len(world.obstacles)},), "
+                             f"got {missing.shape}")
+        if missing.any():  # the rows of the surfaces that remain, walls (owner -1) always
+            keep = np.append(~missing, True)
+            seen = (keep[world.segment_owner], keep[world.circle_owner])
     ux, uy = sensor.unit
-    t = _cast(world, x, y, theta, ux, uy, rs, -np.inf)
+    t = _cast(world, x, y, theta, ux, uy, rs, -np.inf, seen)
     # A robot standing on a surface gets t = 0 from every outline through its
     # position, e.g. both edges at a corner, though only beams that actually
     # enter an obstacle should read 0. Probe a point just along each such
@@ -170,24 +182,30 @@ def scan(world: World, pose, sensor: LRF | None = None) -> np.ndarray:
         probe = np.column_stack([x + _PROBE * np.cos(ang), y + _PROBE * np.sin(ang)])
         leaves = touch[clearance(world, probe) > 0]
         if leaves.size:
-            t[leaves] = _cast(world, x, y, theta, ux[leaves], uy[leaves], rs, _TOUCH_TOL)
+            t[leaves] = _cast(world, x, y, theta, ux[leaves], uy[leaves], rs, _TOUCH_TOL, seen)
     return np.minimum(t, rs)
 
 
-def _cast(world: World, x: float, y: float, heading: float, ux, uy, rs: float, t_min: float) -> np.ndarray:
+def _cast(world: World, x: float, y: float, heading: float, ux, uy, rs: float, t_min: float,
+          seen=None) -> np.ndarray:
     """The distance along each beam (unit vectors ``ux, uy`` in the robot frame) to the nearest front-facing
     segment or circle entered, hits closer than ``t_min`` [m] ignored; inf where none (see :func:`scan`).
+    ``seen``, ``(segment rows, circle rows)`` masks, leaves the other surfaces out.
 
     Segments whose bounding box is farther than ``rs`` [m], segments seen from
     behind and circles out of range are culled in the kernels.
     """
     c, s = math.cos(heading), math.sin(heading)
     a, e, length, lo, hi = world.segment_geometry
+    circles = world.circles
+    if seen is not None:
+        a, e, length, lo, hi = (np.ascontiguousarray(v[seen[0]]) for v in (a, e, length, lo, hi))
+        circles = np.ascontiguousarray(circles[seen[1]])
     t = np.empty(ux.shape)
     _kernels.scan_segments(a, e, length, lo, hi, float(x), float(y), c, s, float(rs), float(t_min), ux, uy, t)
-    if len(world.circles):
+    if len(circles):
         out = np.empty(ux.shape)
-        _kernels.scan_circles(world.circles, float(x), float(y), c, s, float(rs),
+        _kernels.scan_circles(circles, float(x), float(y), c, s, float(rs),
                               max(-_kernels.INSIDE_TOL, float(t_min)), ux, uy, out)
         t = np.minimum(t, out)
     return t

@@ -425,3 +425,26 @@ def test_compiled_ray_casting_is_the_numpy_formulation_bit_for_bit(seed):
         K.circle_hits(ux, uy, f[:, 0].copy(), f[:, 1].copy(), r, dist_c, t_floor, out)
         want = K.circle_hits_reference(ux, uy, f[:, 0], f[:, 1], r, dist_c, t_floor)
         assert np.array_equal(out.view(np.int64), want.view(np.int64))
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), share=st.floats(0.0, 1.0))
+def test_a_scan_missing_obstacles_is_the_scan_of_the_world_without_them(seed, share):
+    """``scan(world, pose, missing=m)`` reads, bit for bit, what the world built without the flagged obstacles
+    reads: rectangles, circles and polygons, from a free pose."""
+    from fahp.experiments.generate import generate_world
+
+    rng = np.random.default_rng(seed)
+    world = generate_world(int(seed % 50), kind="dense" if seed % 2 else None)
+    missing = rng.random(len(world.obstacles)) < share
+    reduced = World(world.name, world.bounds, tuple(ob for ob, m in zip(world.obstacles, missing) if not m),
+                    world.start, world.goal, world.robot)
+    pose = np.array([*world.start[:2], rng.uniform(-math.pi, math.pi)])
+    assert np.array_equal(scan(world, pose, missing=missing), scan(reduced, pose))
+    assert np.array_equal(scan(world, pose, missing=np.zeros(len(world.obstacles), bool)), scan(world, pose))
+
+
+def test_a_missing_mask_of_the_wrong_size_is_refused():
+    w = World("box", (0, 0, 10, 10), (Rect(4.0, 4.0, 1.0, 2.0),), (1.0, 5.0, 0.0), (8.0, 5.0))
+    with pytest.raises(ValueError, match="one flag per obstacle"):
+        scan(w, (1.0, 5.0, 0.0), missing=[True, False])
