@@ -22,7 +22,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from .. import paths, validate
+from .. import model, paths, validate
 from ..planners import registry
 from ..sim.loop import run
 from . import factory, generate, metrics, placements
@@ -40,7 +40,8 @@ SEEDS = (0, 1)
 BENCHMARK_WORLDS = 140  #: benchmark worlds in the study, evenly spread over the 240 of notebook 08
 CSV = paths.RESULTS / "robustness.csv"
 
-#: label -> (registry name, options): the paper's four, FAHP_safe, the route planners, DWA and APF.
+#: label -> (registry name, options): the paper's four, FAHP_safe, the route planners, the DWA (plain and on
+#: FAHP_safe's terms) and APF.
 PLANNERS = {
     "AHP_dist": ("ahp", {"preference": "dist"}),
     "AHP_safety": ("ahp", {"preference": "safety"}),
@@ -51,6 +52,8 @@ PLANNERS = {
     "AHP+route": ("ahp+route", {}),
     "DWA": ("dwa", {}),
     "DWA+route": ("dwa+route", {}),
+    # the DWA family on FAHP_safe's terms: the model's margin, a memory that clears, a recovery; no route
+    "DWA_safe": ("dwa", {"margin": model.MARGIN, "clearing": True, "recovery": True, "name": "DWA_safe"}),
     "APF": ("apf", {}),
 }
 

@@ -23,9 +23,9 @@ def test_the_study_has_its_declared_size():
     worlds = robustness.study_worlds()
     assert len(worlds) == 60 + robustness.BENCHMARK_WORLDS
     runs = sum(len(robustness.seeds_of(p, level)) for level in robustness.LEVELS for p in robustness.PLANNERS)
-    assert runs * len(worlds) == 10000
+    assert runs * len(worlds) == 11000
     tasks = robustness.study_tasks(list(enumerate(worlds)))
-    assert len(tasks) == 10000 and tasks[0][:3] == ("none", 0, 0) and tasks[-1][:3] == ("harsh", 1, 199)
+    assert len(tasks) == 11000 and tasks[0][:3] == ("none", 0, 0) and tasks[-1][:3] == ("harsh", 1, 199)
     skip = {(level, seed, i, p) for level, seed, i, _, p in tasks[:100]}
     assert robustness.study_tasks(list(enumerate(worlds)), skip=skip) == tasks[100:]
     # FAHP_safe's claim at typical noise rests on 400 runs in 200 worlds
