@@ -6,7 +6,7 @@ row on equal terms, which asks whether the fuzzy part matters); and FAHP_dist, t
 paper's planner with none of them. :func:`run_ablation` runs each on the robustness
 study's 200 worlds at ``typical`` and ``harsh``, one noise seed per world (the study's
 seeds in turn, :func:`seed_of`), so every variant meets the same worlds, seeds and noise
-draws: 4000 runs, about 10 minutes on two cores, written by
+draws: 4000 runs, about 11 minutes on two cores, written by
 ``python -m fahp.experiments.ablation`` to ``data/results/ablation.csv``.
 :func:`fahp.experiments.robustness.summary` gives the table, intervals by world. These
 are in-sample: FAHP_safe's components were chosen on these worlds (docs/noise.md).

@@ -37,6 +37,8 @@ COLORS = {
     "FAHP+route": "#bcbd22",
     "AHP+route": "#393b79",
     "DWA+route": "#c49c94",
+    "DWA_safe": "#5a3a2e",
+    "AHP_safe": "#ff9896",
     "obstacle": "#7f7f7f",
     "route": "#555555",
 }
