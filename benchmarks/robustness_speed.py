@@ -5,10 +5,10 @@ Run from the repository root::
     python benchmarks/robustness_speed.py            # prints the table and the study's estimate
     python benchmarks/robustness_speed.py --csv out.csv
 
-The sample is every tenth of the study's 200 worlds at each level (noise seed 0 for ``none``, one seed
-per noisy level, rotating with the world), every planner: 600 runs on two processes. Each run's CPU
-seconds are those of its worker process; the estimate weighs them as the study does (one seed for
-``none``, five for the others) and divides by the two cores. Every row the sample produces is
+The sample is every tenth of the study's 200 worlds at each level (noise seed 0 for ``none``, one of the
+study's seeds per noisy level, alternating with the world), every planner: 660 runs on two processes.
+Each run's CPU seconds are those of its worker process; the estimate weighs them as the study does (one
+seed for ``none``, :data:`fahp.experiments.robustness.SEEDS` for the others) and divides by the two cores. Every row the sample produces is
 compared with ``data/results/robustness.csv``: a faster study must give the same rows, bit for bit.
 Nothing here asserts a time.
 """
@@ -34,10 +34,12 @@ def _timed(task):
 
 
 def sample_tasks(worlds) -> list:
-    """Every tenth world at each level (seed 0 for ``none``; seed ``k % 5`` and ``(k + 2) % 5`` for the
-    k-th world at ``typical`` and ``harsh``), every planner."""
+    """Every tenth world at each level (seed 0 for ``none``; the study's seeds ``k`` and ``k + 1`` in turn for
+    the k-th world at ``typical`` and ``harsh``), every planner."""
+    n = len(R.SEEDS)
     return [(level, seed, i, worlds[i], p) for k, i in enumerate(range(0, len(worlds), 10))
-            for level, seed in (("none", 0), ("typical", k % 5), ("harsh", (k + 2) % 5)) for p in R.PLANNERS]
+            for level, seed in (("none", 0), ("typical", R.SEEDS[k % n]), ("harsh", R.SEEDS[(k + 1) % n]))
+            for p in R.PLANNERS]
 
 
 def main(argv=None) -> int:
