@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 
 import pandas as pd
 
@@ -44,10 +43,6 @@ RULES = {
     "no_more": "difference: fails if the interval lies above 0, else holds",
     "alike": "difference: holds if the interval lies within +-`bound`, fails if it excludes 0",
 }
-
-
-def _planner_labels() -> dict:
-    return {**{k: "study" for k in robustness.PLANNERS}, **{k: "ablation" for k in ablation.VARIANTS}}
 
 
 def load_protocol(path=PROTOCOL) -> dict:
@@ -81,7 +76,7 @@ def load_protocol(path=PROTOCOL) -> dict:
     if not noise_seeds:
         raise ValueError("protocol: noise.seeds is empty")
     validate.integer(base, "noise.seed_base", minimum=0)
-    known = _planner_labels()
+    known = [*robustness.PLANNERS, *ablation.VARIANTS]
     for label in planners:
         if label not in known:
             raise ValueError(f"protocol: unknown planner {label!r}; choose from {list(known)}")
@@ -136,8 +131,8 @@ def run_heldout(protocol: dict, worlds=None, processes: int = 2, progress=None) 
         return robustness.run_row(level, seed, index, world, label, build(label), noise_base=base)
 
     tasks = heldout_tasks(protocol, worlds)
-    order = sorted(range(len(tasks)), key=lambda k: 0 if tasks[k][4].startswith("DWA") else 1)  # long first
-    return pd.DataFrame(ordered_map(one, tasks, processes, order=order, progress=progress), columns=robustness.COLUMNS)
+    return pd.DataFrame(ordered_map(one, tasks, processes, order=robustness.long_first(tasks), progress=progress),
+                        columns=robustness.COLUMNS)
 
 
 def _rate(g: pd.DataFrame, metric: str) -> tuple[float, float, float]:
@@ -185,16 +180,12 @@ def main(argv=None) -> int:
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--out", default=str(CSV))
     args = ap.parse_args(argv)
-    protocol = load_protocol(args.protocol)
-    total, began = len(heldout_tasks(protocol)), time.monotonic()
-
-    def log(it):  # a line per 500 runs on stderr
-        for k, row in enumerate(it, 1):
-            if k % 500 == 0 or k == total:
-                print(f"{k}/{total} runs, {(time.monotonic() - began) / 60:.1f} min", file=sys.stderr, flush=True)
-            yield row
-
-    df = run_heldout(protocol, processes=args.processes, progress=log)
+    try:
+        protocol = load_protocol(args.protocol)
+    except (OSError, ValueError) as e:  # one line, exit 2, as the command line's every error
+        print(f"heldout: {e}", file=sys.stderr)
+        return 2
+    df = run_heldout(protocol, processes=args.processes, progress=robustness.progress_log(len(heldout_tasks(protocol))))
     df.to_csv(args.out, index=False, float_format="%.6f")
     print(robustness.summary(df).round(3).to_string())
     print(verdicts(df, protocol).round(2).to_string())

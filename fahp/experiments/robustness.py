@@ -29,7 +29,7 @@ from . import factory, generate, metrics, placements
 from .parallel import ordered_map
 
 __all__ = ["LEVELS", "SEEDS", "PLANNERS", "BENCHMARK_WORLDS", "study_worlds", "noise_seed", "run_one", "run_row",
-           "indexed", "study_tasks", "run_robustness", "wilson", "summary", "CSV", "seeds_of", "COLUMNS",
+           "indexed", "study_tasks", "long_first", "progress_log", "run_robustness", "wilson", "summary", "CSV", "seeds_of", "COLUMNS",
            "in_task_order"]
 
 LEVELS = ("none", "typical", "harsh")
@@ -133,9 +133,28 @@ def run_robustness(worlds=None, planners=None, levels=LEVELS, seeds=None, proces
     """
     processes = validate.integer(processes, "processes", minimum=1)
     tasks = study_tasks(worlds, planners, levels, seeds, skip)
-    order = sorted(range(len(tasks)), key=lambda k: 0 if tasks[k][4].startswith("DWA") else 1)  # long first
-    return pd.DataFrame(ordered_map(run_one, tasks, processes, order=order, progress=progress,
+    return pd.DataFrame(ordered_map(run_one, tasks, processes, order=long_first(tasks), progress=progress,
                                     scheduler=scheduler), columns=COLUMNS)
+
+
+def long_first(tasks) -> list:
+    """The order to start ``(level, seed, index, world, label)`` tasks in: the DWAs' (the longest) first,
+    so no long run starts last; the results still come in task order."""
+    return sorted(range(len(tasks)), key=lambda k: 0 if tasks[k][4].startswith("DWA") else 1)
+
+
+def progress_log(total: int):
+    """A ``progress`` for :func:`ordered_map`: a line on stderr every 500 runs and at the last (done, of how
+    many, minutes so far); nothing in the CSV."""
+    began = time.monotonic()
+
+    def log(it):
+        for k, row in enumerate(it, 1):
+            if k % 500 == 0 or k == total:
+                print(f"{k}/{total} runs, {(time.monotonic() - began) / 60:.1f} min", file=sys.stderr, flush=True)
+            yield row
+
+    return log
 
 
 #: The columns of ``robustness.csv``, in order.
@@ -202,14 +221,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     old = pd.read_csv(args.out) if args.extend and os.path.exists(args.out) else pd.DataFrame(columns=COLUMNS)
     skip = set(zip(old["level"], old["seed"], old["world_index"], old["planner"]))
-    total, began = len(study_tasks(skip=skip)), time.monotonic()
-
-    def log(it):  # a line per 500 runs on stderr (done, of how many, minutes so far), none in the CSV
-        for k, row in enumerate(it, 1):
-            if k % 500 == 0 or k == total:
-                print(f"{k}/{total} runs, {(time.monotonic() - began) / 60:.1f} min", file=sys.stderr, flush=True)
-            yield row
-
+    log = progress_log(len(study_tasks(skip=skip)))
     new = run_robustness(processes=args.processes, progress=log, scheduler=args.scheduler, skip=skip)
     df = in_task_order(pd.concat([old, new], ignore_index=True)) if len(old) and len(new) else (new if len(new) else old)
     df.to_csv(args.out, index=False, float_format="%.6f")

@@ -109,3 +109,12 @@ def test_the_rules_decide_as_declared():
     assert r.verdict == "undecided" and r["CI high [%]"] == pytest.approx(6.02, abs=0.01)
     r = heldout.verdicts(_runs(zeros, zeros, metric="collision"), _claim("below", "collision", 0.10, planner="A")).iloc[0]
     assert r.verdict == "holds"
+
+
+def test_the_command_refuses_a_bad_protocol_in_one_line(tmp_path, capsys):
+    p = copy.deepcopy(SMALL)
+    p["noise"]["levels"] = ["loud"]
+    assert heldout.main(["--protocol", _write(tmp_path, p)]) == 2
+    assert heldout.main(["--protocol", str(tmp_path / "absent.json")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "unknown noise level 'loud'" in err[0] and "absent.json" in err[1]
