@@ -80,12 +80,16 @@ class Percept(NamedTuple):
         The scan of ``task.robot.sensor`` [m] (None for a planner that does not sense).
     steps_left : int
         Budget cycles left (>= 1).
+    odom : ndarray (3,) or None
+        The pose in the odometry frame (:meth:`fahp.sim.noise.Channel.odometry`): the dead reckoning,
+        which drifts but never jumps when the localiser corrects ``pose``; None when it is ``pose`` itself.
     """
 
     step: int
     pose: np.ndarray
     ranges: np.ndarray | None
     steps_left: int
+    odom: np.ndarray | None = None
 
 
 class Move(NamedTuple):
@@ -283,7 +287,8 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         if channel is not None:
             ranges = None if ranges is None else channel.ranges(ranges, robot.sensor.range)
         tic, tic_cpu = time.perf_counter(), time.process_time()
-        action = mind.decide(Percept(used, seen, ranges, budget - used))
+        odom = None if channel is None else channel.odometry()
+        action = mind.decide(Percept(used, seen, ranges, budget - used, odom))
         wall.append(time.perf_counter() - tic)
         cpu.append(time.process_time() - tic_cpu)
         if isinstance(action, Stop):

@@ -10,7 +10,8 @@ pose is the true pose plus a mean-reverting (Gauss-Markov) error, or, with
 every 0.25 m or 0.2 rad (:data:`UPDATE`) by a localiser on the map or by scan
 matching; a commanded move is executed from the true pose with its length and its
 turn scaled by ``1 + bias + scatter`` and its heading drifting with the distance
-driven; a whole obstacle may vanish from a scan. Separate seeded streams, so one
+driven; a whole obstacle may vanish from a scan. A planner with a map is also told its
+pose in the odometry frame (:meth:`Channel.odometry`), the dead reckoning alone. Separate seeded streams, so one
 channel's draws do not depend on another's level. The truth still judges.
 """
 
@@ -187,6 +188,7 @@ class Channel:
         self._sigma = np.array([noise.pose_sigma, noise.pose_sigma, noise.heading_sigma])
         self._error = self._sigma * pose.standard_normal(3)
         self._odom = None  # the odometry estimate (estimator "odometry"), once the run has begun
+        self._wheel = None  # the wheels' dead reckoning, never corrected (estimator "odometry", with a map)
         self._fix = None  # (truth, estimate) at the last correction
         self._since = np.zeros(2)  # commanded distance [m] and turn [rad] since the last correction
 
@@ -221,6 +223,8 @@ class Channel:
             if self._odom is None:  # a localiser's first fix; without a map the start is the frame's origin
                 self._odom = _wrap(pose + self._error) if self.knows_map else pose.astype(float).copy()
                 self._fix = (pose.copy(), self._odom.copy())
+                if self.knows_map:
+                    self._wheel = self._odom.copy()
             elif self._since[0] >= UPDATE[0] or self._since[1] >= UPDATE[1]:
                 if self.knows_map:
                     self._odom = _wrap(pose + self._sigma * self._pose.standard_normal(3))
@@ -234,6 +238,13 @@ class Channel:
         rho = 0.0 if n.pose_tau == 0.0 else math.exp(-max(elapsed, 0.0) / n.pose_tau)
         self._error = rho * self._error + math.sqrt(1.0 - rho * rho) * self._sigma * self._pose.standard_normal(3)
         return _wrap(pose + self._error)
+
+    def odometry(self) -> np.ndarray | None:
+        """The pose in the odometry frame: the wheels' dead reckoning of the commanded moves from the first
+        estimate on, never corrected, so it drifts from the map but never jumps (ROS's ``odom`` frame);
+        None when there is no separate one (no map: the scan-matched estimate is the planner's odometry;
+        the ``"stationary"`` estimator; before the run's first estimate)."""
+        return None if self._wheel is None else self._wheel.copy()
 
     def execute(self, estimate: np.ndarray, pose: np.ndarray, poses: np.ndarray, sweep: np.ndarray | None):
         """Where the robot really goes: the move ``poses`` (k, 3) commanded in the frame of its
@@ -277,6 +288,8 @@ class Channel:
         if self.noise.estimator == "odometry" and self._odom is not None:
             self._since += (arc[-1] / gain_d, abs(turn[-1]))
             self._odom = poses[-1].astype(float).copy()
+            if self._wheel is not None:
+                self._wheel = _compose(self._wheel, _relative(estimate, poses[-1]))
         return out, moved
 
 

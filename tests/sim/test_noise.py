@@ -270,3 +270,27 @@ def test_without_a_map_the_start_is_the_frame():
     assert np.array_equal(Channel(n, 7, knows_map=False).estimate(pose, 0.0), pose)
     fix = Channel(n, 7, knows_map=True).estimate(pose, 0.0)
     assert 0 < np.hypot(*(fix[:2] - pose[:2])) < 0.2
+
+
+def test_the_odometry_frame_is_the_dead_reckoning_and_never_jumps():
+    """A planner with a map is told its odometry pose too: the commanded 0.3 m legs added up from the first
+    fix (never corrected), while the localised estimate jumps by a draw of its accuracy at each correction.
+    Without a map (or without the odometry estimator) there is no separate frame."""
+    ch = Channel(LEVELS["typical"], 5, knows_map=True)
+    pose, odoms, estimates = np.zeros(3), [], []
+    for _ in range(20):
+        est = ch.estimate(pose, 0.0)
+        odoms.append(ch.odometry())
+        estimates.append(est)
+        cmd = np.array([[est[0] + 0.3 * np.cos(est[2]), est[1] + 0.3 * np.sin(est[2]), est[2]]])
+        pose = ch.execute(est, pose, cmd, None)[0][-1]
+    odoms, estimates = np.array(odoms), np.array(estimates)
+    assert np.array_equal(odoms[0], estimates[0])
+    legs = np.hypot(*np.diff(odoms[:, :2], axis=0).T)
+    assert np.allclose(legs, 0.3) and np.allclose(odoms[:, 2], odoms[0, 2])  # each commanded leg, as commanded
+    jumps = np.hypot(*np.diff(estimates[:, :2], axis=0).T) - 0.3
+    assert np.abs(jumps).max() > 0.005  # the localised estimate does jump
+    assert Channel(LEVELS["typical"], 5, knows_map=False).odometry() is None
+    stationary = Channel(parse_noise("typical,estimator=stationary"), 5, knows_map=True)
+    stationary.estimate(pose, 0.0)
+    assert stationary.odometry() is None
