@@ -178,6 +178,16 @@ RECOVERY_RETRIES = 6
 #: length of its reference robot), at the 0.15 m/s that tree backs up at.
 BACKUP_SPEED = 0.15
 
+#: Where a route planner's local planner keeps the points it has sensed (:mod:`fahp.planners.frames`):
+#: ``"odom"``, the odometry frame, as Nav2's local costmap (``global_frame: odom``). The localised estimate
+#: jumps at every correction (AMCL's update, every 0.25 m or 0.2 rad); a memory placed from it holds copies
+#: of one wall shifted by each jump, which narrow a passage. The wheels' dead reckoning drifts but does
+#: not jump: over the few metres the memory is used in, its error is that of the wheels. The route and
+#: the carrot stay on the map. Without noise the two frames are one. Chosen after the study traced the
+#: DWA+route stalls in the dense worlds to the localiser's jumps (8 of 10 sampled stalls reached with a
+#: localiser that does not jump).
+LOCAL_FRAME = "odom"
+
 #: [m] the move clearance beyond which O3 of ``FAHP_safe`` stops rewarding more room: the metrics' 0.5 m
 #: "near an obstacle" (docs/metrics.md); beyond it every candidate ties and distance decides.
 CLEARANCE_CAP = 0.5

@@ -31,8 +31,9 @@ MAY_IMPORT = {
 PLANNER_SIM = {"fahp.sim.loop", "fahp.sim.result", "fahp.sim.robot", "fahp.sim.geometry", "fahp.sim.shapes",
                "fahp.sim.oracle"}
 #: The global planner measures the map it is given (a World of the known obstacles) with the simulator's queries;
-#: the route follower casts its map to predict the scan it should see.
-MAP_PLANNER = {"fahp.planners.shortest": {"fahp.sim.clearance", "fahp.sim.judge"}, "fahp.planners.route": {"fahp.sim.lrf"}}
+#: the route follower casts its map to predict the scan it should see, and measures it to find the gap it closes.
+MAP_PLANNER = {"fahp.planners.shortest": {"fahp.sim.clearance", "fahp.sim.judge"},
+               "fahp.planners.route": {"fahp.sim.lrf", "fahp.sim.clearance"}}
 
 
 def _modules():

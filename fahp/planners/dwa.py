@@ -435,9 +435,11 @@ class _Run:
     def __init__(self, dwa: DWA, task: Task, sense: Callable | None, progress: Callable | None):
         self.dwa, self.task, self.sense, self.progress = dwa, task, sense, progress
         self.memory = PointMap(task.bounds, task.robot.radius + dwa.margin)
+        self.goal = task.goal  # in the coordinates of its poses (moved by reframe)
         self.v, self.w = 0.0, 0.0
         self.best = float(np.hypot(*(task.goal - task.start[:2]))) if progress is None else math.inf
-        self.t_best = 0.0
+        self.t_best = 0.0  # [s] when progress was last made
+        self.begun = False  # the first decision sets t_best to its time (a local planner started again mid-run)
         self.spin: float | None = None  # [rad] turned so far by a recovery's spin in progress
         self.looked = False  # a recovery's spin has just ended: back up next if still inside the margin
         self.backing: float | None = None  # [m] still to back up in a recovery's back-up in progress
@@ -446,8 +448,10 @@ class _Run:
     def decide(self, percept) -> Move | Stop:
         dwa, task = self.dwa, self.task
         pose = percept.pose
+        if not self.begun:  # a run's start, or a local planner started again on a new route
+            self.t_best, self.begun = percept.step * dwa.dt, True
         if percept.step == 0:
-            d_goal = float(np.hypot(*(task.goal - pose[:2])))
+            d_goal = float(np.hypot(*(self.goal - pose[:2])))
             if d_goal - dwa.goal_tolerance > task.robot.limits.v_max * dwa.dt * percept.steps_left:
                 return Stop("max_steps")  # out of reach within the budget even straight at v_max
         elif self.spin is None and self.backing is None and self._stalled(pose, percept.step * dwa.dt):
@@ -455,7 +459,7 @@ class _Run:
                 return Stop("stalled")
             self._begin_recovery(pose)
         if self.sense is None:
-            points, target = hit_points(pose, percept.ranges, task.robot.sensor), task.goal
+            points, target = hit_points(pose, percept.ranges, task.robot.sensor), self.goal
         else:
             points, target = self.sense(pose, percept.ranges)
         if dwa.clearing:
@@ -475,6 +479,12 @@ class _Run:
             return self._spin(pose, percept.step * dwa.dt)
         self.v, self.w = win.command
         return self._step(pose, brake=win.choice is None)
+
+    def reframe(self, rigid) -> None:
+        """Move the memory and the goal by ``rigid`` (a change of the coordinates its poses come in,
+        :class:`fahp.planners.frames.LocalFrame`); the velocity and the recovery's state are the robot's own."""
+        self.memory = self.memory.moved(rigid.points)
+        self.goal = rigid.points(self.goal)
 
     def _begin_recovery(self, pose) -> None:
         """Start a recovery: forget the memory within the sensing range, then spin (:meth:`_spin`)."""
@@ -540,7 +550,7 @@ class _Run:
 
     def _stalled(self, pose, t: float) -> bool:
         """The no-progress test after the step that ended at time ``t`` [s]."""
-        d_goal = float(np.hypot(*(self.task.goal - pose[:2])))
+        d_goal = float(np.hypot(*(self.goal - pose[:2])))
         remaining, restart = (d_goal, False) if self.progress is None else self.progress(pose)
         if restart:  # a new route: progress is measured along it from here, the clock runs on (Nav2's
             self.best = remaining  # progress checker does not restart when the planner re-plans)

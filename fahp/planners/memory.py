@@ -99,6 +99,7 @@ class PointMap:
 
     def __init__(self, bounds, clearance: float, cell: float = 0.02):
         xmin, ymin, xmax, ymax = (float(b) for b in bounds)
+        self.bounds, self._cell = (xmin, ymin, xmax, ymax), float(cell)
         self.clearance = float(clearance)
         area = (xmax - xmin + 2 * self.clearance + 4 * cell) * (ymax - ymin + 2 * self.clearance + 4 * cell)
         self.cell = max(float(cell), 1.01 * math.sqrt(area / self.MAX_CELLS))
@@ -178,6 +179,16 @@ class PointMap:
         new = pts[fresh]  # the first point of each new cell, in the order given
         self._store(new)
         _kernels.stamp(new, self._state, float(self.origin[0]), float(self.origin[1]), self.cell, self._inner, self._outer)
+
+    def moved(self, transform) -> "PointMap":
+        """A new map of the same bounds and clearance holding ``transform(points)`` (a change of
+        coordinates, :class:`fahp.planners.frames.Rigid`), the points carried off the bounds forgotten;
+        the moved points are kept one per 1 cm cell, in their order, as :meth:`add` keeps them."""
+        out = PointMap(self.bounds, self.clearance, self._cell)
+        pts = np.asarray(transform(self._points.copy()), dtype=float).reshape(-1, 2)
+        x0, y0, x1, y1 = self.bounds
+        out.add(pts[(pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)])
+        return out
 
     def remove(self, drop) -> int:
         """Forget the kept points where ``drop`` (M,) is True; returns how many were forgotten.

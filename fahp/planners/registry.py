@@ -50,7 +50,8 @@ PLANNERS = {
     # Route guidance (fahp.planners.route): a global route on the known map, the local planner follows a carrot.
     "fahp+route": Entry(RoutePlanner, {"local": route_planner("fahp")}),
     "ahp+route": Entry(RoutePlanner, {"local": route_planner("ahp")}),
-    "dwa+route": Entry(RoutePlanner, {"local": DWA(clearing=True, recovery=True), "name": "DWA+route"}),
+    "dwa+route": Entry(RoutePlanner, {"local": DWA(margin=model.MARGIN, clearing=True, recovery=True),
+                                        "name": "DWA+route"}),
 }
 
 #: Fields that are no option of any planner (computed, or a planner's internals).

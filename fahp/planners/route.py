@@ -10,7 +10,7 @@ projection on the route. Scan hit points the map does not explain are kept as
 seen points (:func:`unexplained`, against the scan the map predicts); when they come too close to the route ahead,
 it is re-planned round their clusters' hulls (:func:`point_obstacles`,
 :class:`RouteFollower`). :class:`RoutePlanner` runs a sub-goal planner or the
-DWA this way. The rules and their reasons: docs/route.md.
+DWA this way, in the odometry frame (:mod:`fahp.planners.frames`). The rules and their reasons: docs/route.md.
 """
 
 from __future__ import annotations
@@ -22,14 +22,16 @@ from typing import ClassVar
 import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
-from .. import validate
+from .. import model, validate
 from ..sim.geometry import segments_nearest
-from ..sim.loop import Stop, Task
+from ..sim.loop import Move, Stop, Task
 from ..sim.lrf import can_scan, scan
 from ..sim.robot import Robot
-from ..sim.shapes import Polygon, World
+from ..sim.clearance import clearance
+from ..sim.shapes import Circle, Polygon, World
 from . import _kernels
 from .dwa import DWA
+from .frames import FRAMES, LocalFrame
 from .memory import hit_points
 from .shortest import shortest_path
 from .subgoal import Planner
@@ -61,12 +63,13 @@ ROUTE_PERIOD = 1.0
 _POINT_HALF = 0.01
 
 
-def plan_route(known: World, radius: float, start=None, extra=()) -> np.ndarray | None:
+def plan_route(known: World, radius: float, start=None, extra=(), margin: float = 0.0) -> np.ndarray | None:
     """The shortest route (N, 2) from ``start`` (default the map's) to the goal on the map ``known``
     with the obstacles ``extra`` added, or None.
 
     Planned for a point robot at ``start`` (any position the real robot reached is a valid start) with
-    clearance ``radius + ROUTE_MARGIN``, else ``radius``, else ``radius - 1e-6`` (a robot that reached a
+    clearance ``radius + margin + ROUTE_MARGIN``, else ``radius + margin`` (the local planner's own
+    margin: a route it can follow), else ``radius``, else ``radius - 1e-6`` (a robot that reached a
     position exactly at its clearance); None if even that finds no route, or if the start or the goal
     lies inside an added obstacle.
     """
@@ -76,7 +79,8 @@ def plan_route(known: World, radius: float, start=None, extra=()) -> np.ndarray 
                       known.goal, Robot(1e-9, known.robot.sensor, known.robot.limits), description="known map")
     except ValueError:
         return None
-    for r in (radius + ROUTE_MARGIN, radius, radius - 1e-6):
+    tiers = (radius + margin + ROUTE_MARGIN, radius + margin, radius, radius - 1e-6)
+    for r in dict.fromkeys(tiers):  # each clearance once (a margin of 0 asks radius twice)
         sp = shortest_path(world, radius=r)  # remembered per (map, radius): the three route planners share it
         if sp.status == "ok":
             return sp.path
@@ -253,6 +257,9 @@ class RouteFollower:
         The run's task: its known map and robot.
     lookahead : float
         [m] carrot distance beyond the projection.
+    margin : float
+        [m] the local planner's margin beyond the radius: the route keeps it where the map allows, and
+        a seen point within ``radius + margin`` of the route ahead blocks it.
 
     Attributes
     ----------
@@ -266,18 +273,19 @@ class RouteFollower:
         Re-plans made.
     """
 
-    def __init__(self, task: Task, lookahead: float):
+    def __init__(self, task: Task, lookahead: float, margin: float = 0.0):
         if task.known_map is None:
             raise ValueError("a route follower needs the known map (a planner that knows 'known map')")
         self.map, self.robot = task.known_map, task.robot
-        self.lookahead = float(lookahead)
+        self.lookahead, self.margin = float(lookahead), float(margin)
         self.cells = np.zeros(0, dtype=np.int64)  # sorted keys of the cells holding a seen point
         self.seen = np.zeros((0, 2))
         self.planned = 0  # seen points when the route was last planned
         self.clusters = SeenClusters(2 * self.robot.radius)
+        self.closed = []  # the gaps marked blocked (:meth:`detour`)
         self.replans = 0
         self.s = 0.0
-        path = plan_route(self.map, self.robot.radius)
+        path = plan_route(self.map, self.robot.radius, margin=self.margin)
         self.route = None if path is None else Route(path)
 
     def update(self, pose, ranges, lrf, look: bool = True) -> np.ndarray:
@@ -289,13 +297,49 @@ class RouteFollower:
         self.s = self.route.project(pose[:2], self.s, self.s + 2 * r_s)
         carrot = self.route.carrot(self.s, self.lookahead)
         if look and len(self.seen) > self.planned and self._blocked(pose, carrot):
-            path = plan_route(self.map, self.robot.radius, pose[:2], self.clusters.obstacles(self.seen))
+            path = plan_route(self.map, self.robot.radius, pose[:2], self._extra(), self.margin)
             self.planned = len(self.seen)
             self.replans += 1
             if path is not None:  # else keep following the old route
                 self.route, self.s = Route(path), 0.0
                 carrot = self.route.carrot(0.0, self.lookahead)
         return carrot
+
+    def _extra(self) -> tuple:
+        """What the route is planned round besides the map: the seen clusters' hulls and the closed gaps."""
+        return self.clusters.obstacles(self.seen) + tuple(self.closed)
+
+    def detour(self, pose) -> bool:
+        """Close the narrowest place of the route ahead and plan round it; whether a route was found.
+
+        When the local planner gives up, the gap it could not pass is marked in the follower's memory
+        (ROS 2 Nav2 re-plans on the costmap the controller failed on): a disc of the robot's radius at
+        the route point within one sensing range ahead (and at least a body length from the robot) with
+        the least clearance from the map and the seen clusters, a place only the bare radius passes.
+        """
+        r = self.robot.radius
+        piece = self.route.piece(self.s, self.s + self.robot.sensor_range)
+        edges = np.diff(piece, axis=0)
+        n = np.maximum(1, np.ceil(np.hypot(*edges.T) / SEEN_CELL).astype(int))  # a sample every 2 cm
+        samples = np.vstack([piece[i] + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * edges[i]
+                             for i, k in enumerate(n)] + [piece[-1:]])
+        samples = samples[np.hypot(*(samples - np.asarray(pose[:2])).T) >= 2 * r + SEEN_CELL]
+        if not len(samples):
+            return False
+        try:
+            known = World(f"{self.map.name}+seen", self.map.bounds, self.map.obstacles + self._extra(),
+                          self.map.start, self.map.goal, Robot(1e-9, self.robot.sensor, self.robot.limits))
+        except ValueError:
+            return False
+        x, y = samples[int(np.argmin(clearance(known, samples)))]
+        self.closed.append(Circle(float(x), float(y), r, kind="closed"))
+        path = plan_route(self.map, r, pose[:2], self._extra(), self.margin)
+        self.replans += 1
+        self.planned = len(self.seen)
+        if path is None:
+            return False
+        self.route, self.s = Route(path), 0.0
+        return True
 
     def _remember(self, points: np.ndarray) -> None:
         """Keep the points whose :data:`SEEN_CELL` cell holds none yet (the first of a scan's per cell)."""
@@ -310,21 +354,22 @@ class RouteFollower:
             self.cells = np.union1d(self.cells, keys[new])
 
     def _blocked(self, pose, carrot) -> bool:
-        """Whether a seen point comes closer than the robot radius to the route ahead or to robot -> carrot."""
+        """Whether a seen point comes closer than the robot radius and margin to the route ahead or to robot -> carrot."""
         piece = self.route.piece(self.s, self.s + self.robot.sensor_range)
         P = np.vstack([piece[:-1], pose[:2]])
         Q = np.vstack([piece[1:], carrot])
         c = np.column_stack([self.seen, np.zeros(len(self.seen))])
-        return float(_nearest(P, Q, c).min()) < self.robot.radius
+        return float(_nearest(P, Q, c).min()) < self.robot.radius + self.margin
 
 
 def route_planner(method: str, name: str = "") -> Planner:
-    """The local planner of the ``FAHP+route`` / ``AHP+route`` rows: ``RM_dist``, adaptive radius on, a
-    memory that clears and a recovery before it gives up (as ``FAHP_safe``'s).
+    """The local planner of the ``FAHP+route`` / ``AHP+route`` rows: ``RM_dist``, adaptive radius on, the
+    model's margin, a memory that clears and a recovery before it gives up (as ``FAHP_safe``'s).
 
     The model's settings otherwise (:mod:`fahp.model`), not tuned for the route.
     """
-    return Planner(method, "dist", adaptive=True, clearing=True, recovery=True, name=name or f"{method.upper()}+route")
+    return Planner(method, "dist", adaptive=True, margin=model.MARGIN, clearing=True, recovery=True,
+                   name=name or f"{method.upper()}+route")
 
 
 class _NoRoute:
@@ -332,6 +377,60 @@ class _NoRoute:
 
     def decide(self, percept) -> Stop:
         return Stop("no_route")
+
+
+class _Local:
+    """Starts a route planner's local planner, in its frame (:class:`fahp.planners.frames.LocalFrame` or
+    the map's own), with the recoveries a run has spent so far; carries poses and points through that frame."""
+
+    def __init__(self, task: Task, begin, frame: str):
+        self.task, self.begin, self.odom = task, begin, frame == "odom"
+        self.inner, self.frame = None, LocalFrame(task, self._start)
+
+    def _start(self, task: Task):
+        self.inner = self.begin(task)
+        self.inner.episodes = self.spent_before
+        return self.inner
+
+    def __call__(self, spent: int = 0):
+        """A new local planner whose recoveries continue from ``spent``."""
+        self.spent_before, self.inner = spent, None
+        self.frame = LocalFrame(self.task, self._start)
+        return self.frame if self.odom else self._start(self.task)
+
+    @property
+    def spent(self) -> int:
+        """The recoveries the run's local planners have started."""
+        return self.spent_before if self.inner is None else self.inner.episodes
+
+    def map(self, pose):
+        return self.frame.map(pose)
+
+    def local(self, xy):
+        return self.frame.local(xy)
+
+
+class _Guided:
+    """A route planner's run: the local planner, started again on a detour when it gives up."""
+
+    #: The local planner's verdicts a detour answers (its dead ends); at most
+    #: :data:`fahp.model.RECOVERY_RETRIES` detours a run.
+    GIVE_UP = ("blocked", "stalled", "looping")
+
+    def __init__(self, follower: RouteFollower, local):
+        self.follower, self.local = follower, local
+        self.mind, self.detours = local(), 0
+
+    def decide(self, percept):
+        action, detoured = self.mind.decide(percept), False
+        while isinstance(action, Stop) and action.status in self.GIVE_UP and self.detours < model.RECOVERY_RETRIES:
+            self.detours += 1
+            if not self.follower.detour(percept.pose):
+                break
+            # A local planner of its own for the new route; the run's recoveries spent stay spent.
+            self.mind, detoured = self.local(self.local.spent), True
+            action = self.mind.decide(percept)
+        return action._replace(recovery=True) if detoured and isinstance(action, Move) else action
 
 
 @dataclass(frozen=True)
@@ -354,18 +453,24 @@ class RoutePlanner:
         Label of its results; default the local planner's.
     max_steps : int, optional
         Budget of cycles; default the local planner's.
+    frame : {"odom", "map"}
+        Where the local planner keeps its memory (:mod:`fahp.planners.frames`); default
+        :data:`fahp.model.LOCAL_FRAME`.
     """
 
     local: Planner | DWA
     lookahead: float | None = None
     name: str = ""
     max_steps: int | None = None
+    frame: str = model.LOCAL_FRAME
 
     senses: ClassVar[bool] = True
 
     def __post_init__(self):
         if not isinstance(self.local, (Planner, DWA)):
             raise TypeError(f"local must be a Planner or a DWA, got {type(self.local).__name__}")
+        if self.frame not in FRAMES:
+            raise ValueError(f"frame must be one of {FRAMES}, got {self.frame!r}")
         if self.lookahead is not None:
             object.__setattr__(self, "lookahead", validate.positive(self.lookahead, "lookahead"))
         steps = self.local.max_steps if self.max_steps is None else self.max_steps
@@ -397,26 +502,33 @@ class RoutePlanner:
         """A run on ``task``: the route on the map, then the local planner with its hooks; ``"no_route"``
         at once if the map itself has no route to the goal."""
         lrf, r_s = task.robot.sensor, task.robot.sensor_range
-        follower = RouteFollower(task, LOOKAHEAD * r_s if self.lookahead is None else self.lookahead)
+        follower = RouteFollower(task, LOOKAHEAD * r_s if self.lookahead is None else self.lookahead, self.local.margin)
         if follower.route is None:
             return _NoRoute()
+        # The route lives on the map; the local planner in its frame (the odometry frame, or the map's own).
         if isinstance(self.local, Planner):
-            return self.local.start(task, target=lambda pose, ranges: follower.update(pose, ranges, lrf))
+            def begin(local_task):
+                return self.local.start(local_task, target=lambda pose, ranges: frame.local(
+                    follower.update(frame.map(pose), ranges, lrf)))
+        else:
+            every = max(1, round(ROUTE_PERIOD / self.local.dt))
+            cycles, replans = [0], [0]
 
-        every = max(1, round(ROUTE_PERIOD / self.local.dt))
-        cycles = [0]
+            def sense(pose, ranges):
+                look, cycles[0] = cycles[0] % every == 0, cycles[0] + 1
+                return hit_points(pose, ranges, lrf), frame.local(follower.update(frame.map(pose), ranges, lrf, look))
 
-        def sense(pose, ranges):
-            look, cycles[0] = cycles[0] % every == 0, cycles[0] + 1
-            return hit_points(pose, ranges, lrf), follower.update(pose, ranges, lrf, look)
+            def progress(pose):
+                restart, replans[0] = follower.replans != replans[0], follower.replans
+                xy = frame.map(pose)[:2]
+                return follower.route.length - follower.route.project(xy, follower.s, follower.s + 2 * r_s), restart
 
-        replans = [0]
+            def begin(local_task):
+                return self.local.start(local_task, sense=sense, progress=progress)
 
-        def progress(pose):
-            restart, replans[0] = follower.replans != replans[0], follower.replans
-            return follower.route.length - follower.route.project(pose[:2], follower.s, follower.s + 2 * r_s), restart
-
-        return self.local.start(task, sense=sense, progress=progress)
+        local = _Local(task, begin, self.frame)
+        frame = local  # the closures above carry poses and points through the current local planner's frame
+        return _Guided(follower, local)
 
 
 def route_project_reference(points, edges, s, xy, s_min=0.0, s_max=np.inf) -> float:

@@ -553,6 +553,14 @@ class _Revisits:
         self.cells.setdefault((i, j), []).append((x, y, h))
         return count
 
+    def moved(self, transform) -> "_Revisits":
+        """The same poses, each moved by ``transform`` (a change of coordinates)."""
+        out = _Revisits(self.tol, self.heading_tol)
+        for cell in self.cells.values():
+            for x, y, h in transform(np.array(cell)).tolist():
+                out.cells.setdefault((math.floor(x / out.tol), math.floor(y / out.tol)), []).append((x, y, h))
+        return out
+
 
 def navigate(world: World, planner: Planner, max_steps: int | None = None) -> NavigationResult:
     """Drive from ``world.start`` to ``world.goal`` by repeated sub-goal decisions: :func:`fahp.sim.loop.run`.
@@ -580,6 +588,7 @@ class _Run:
         self.revisits.add(task.start)
         self.sensed = planner.feasibility == "sensed"
         self.memory = PointMap(task.bounds, robot.radius + planner.margin)
+        self.goal = task.goal  # in the coordinates of its poses (moved by reframe)
         # a sensed point blocks a move within r0 + kappa d of it (d its range): fahp.model's tolerance
         self.r0, self.kappa = model.sensed_clearance(robot.radius + planner.margin, robot.sensor.resolution)
         self.reach = planner.radii(robot)[0][0]
@@ -605,7 +614,7 @@ class _Run:
                 return Stop("looping")
         nxt, safety = self._goal(pose, hits), None
         if nxt is None:
-            target = self.task.goal if self.target is None else self.target(pose, ranges)
+            target = self.goal if self.target is None else self.target(pose, ranges)
             masks, clear = {}, {}
 
             def feasible(reach, free_at):
@@ -628,6 +637,16 @@ class _Run:
             self.pending = (nxt, safety)
             return Move(np.array([[pose[0], pose[1], nxt[2]]]))  # turn in place; the disc sweeps nothing new
         return self._move(nxt, safety)
+
+    def reframe(self, rigid) -> None:
+        """Move what the run holds in the coordinates of its poses by ``rigid`` (a change of coordinates,
+        :class:`fahp.planners.frames.LocalFrame`): the memory, the loop test's poses, the move it turned
+        to face and the goal."""
+        self.memory = self.memory.moved(rigid.points)
+        self.revisits = self.revisits.moved(rigid.poses)
+        if self.pending is not None:
+            self.pending = (rigid.poses(self.pending[0]), self.pending[1])
+        self.goal = rigid.points(self.goal)
 
     def _within_reach(self, pose, nxt) -> np.ndarray:
         """``nxt``, moved back along the move to the candidates' reach when the pose estimate has changed
@@ -676,7 +695,7 @@ class _Run:
     def _goal(self, pose, hits) -> np.ndarray | None:
         """The next pose straight towards the goal once it is within sensing range and the move is clear,
         else None: the goal itself within the candidates' reach, else the point that far towards it."""
-        robot, goal = self.task.robot, self.task.goal
+        robot, goal = self.task.robot, self.goal
         to_goal = goal - pose[:2]
         heading = float(wrap_angle(np.arctan2(to_goal[1], to_goal[0])))
         if self.sensed:

@@ -10,7 +10,7 @@ from hypothesis.extra.numpy import arrays
 
 from fahp.experiments.factory import load_factory
 from fahp.experiments.generate import generate_world
-from fahp.model import MAP_KINDS
+from fahp.model import MAP_KINDS, RECOVERY_RETRIES
 from fahp.planners import _kernels as K
 from fahp.planners import route
 from fahp.planners.dwa import DWA
@@ -30,7 +30,7 @@ from fahp.planners.shortest import shortest_path
 from fahp.planners.subgoal import Planner, navigate
 from fahp.sim.clearance import clearance
 from fahp.sim.judge import check_path
-from fahp.sim.loop import Task, known_map, run
+from fahp.sim.loop import Move, Percept, Stop, Task, known_map, run
 from fahp.sim.lrf import scan
 from fahp.sim.robot import LRF
 from fahp.sim.shapes import Circle, Rect, World
@@ -373,3 +373,78 @@ def test_a_pose_believed_inside_the_map_explains_nothing():
     assert not can_scan(known, (5.0, 5.0, 0.0)) and can_scan(known, (4.0, 5.0, 0.0))  # on the surface: can
     assert unexplained(known, (5.0, 5.0, 0.0), ranges, lrf).shape == (0, 2)
     assert len(unexplained(known, (2.0, 5.0, 0.0), np.full(lrf.beams, 0.5), lrf)) > 0
+
+
+# ---------------------------------------------------------------------------
+# A detour when the local planner gives up
+# ---------------------------------------------------------------------------
+
+
+def two_gaps(second=True):
+    """A 10 x 20 hall cut at y = 10 by a wall with a 0.9 m gap on the start-goal line and, with ``second``,
+    a 2 m gap at the right."""
+    if second:
+        walls = (Rect(0.0, 10.0, 4.55, 0.4, kind="wall"), Rect(5.45, 10.0, 2.55, 0.4, kind="wall"))
+    else:
+        walls = (Rect(0.0, 10.0, 4.55, 0.4, kind="wall"), Rect(5.45, 10.0, 4.55, 0.4, kind="wall"))
+    return World("gaps", (0, 0, 10, 20), walls, (5.0, 16.0, -np.pi / 2), (5.0, 4.0))
+
+
+def test_a_detour_closes_the_gap_ahead_and_plans_through_the_other():
+    w = two_gaps()
+    f = RouteFollower(task_of(w), 2.0)
+    assert np.abs(f.route.points[:, 0] - 5.0).max() < 1e-6  # straight through the 0.9 m gap
+    pose = np.array([5.0, 11.9, -np.pi / 2])
+    f.s = f.route.project(pose[:2])
+    assert f.detour(pose)
+    (disc,) = f.closed
+    assert (disc.x, disc.radius) == (pytest.approx(5.0, abs=0.02), w.robot.radius) and 9.9 <= disc.y <= 10.5
+    assert f.route.points[:, 0].max() > 8.0 and f.s == 0.0  # round through the 2 m gap
+    assert f.replans == 1
+
+
+def test_a_detour_fails_where_there_is_no_other_way():
+    w = two_gaps(second=False)
+    f = RouteFollower(task_of(w), 2.0)
+    pose = np.array([5.0, 11.9, -np.pi / 2])
+    f.s = f.route.project(pose[:2])
+    assert not f.detour(pose)
+    assert np.abs(f.route.points[:, 0] - 5.0).max() < 1e-6  # the old route kept
+
+
+class _Mind:
+    def __init__(self, answers):
+        self.answers, self.episodes = list(answers), 0
+
+    def decide(self, percept):
+        return self.answers.pop(0)
+
+
+class _Starter:
+    """Starts the minds given, then minds that loop at once; records the recoveries each was started with."""
+
+    def __init__(self, minds):
+        self.minds, self.started, self.spent = iter(minds), [], 0
+
+    def __call__(self, spent=0):
+        self.started.append(spent)
+        return next(self.minds, None) or _Mind([Stop("looping")])
+
+
+def test_a_given_up_local_planner_is_started_again_on_the_detour():
+    from fahp.planners.route import _Guided
+    w = two_gaps()
+    f = RouteFollower(task_of(w), 2.0)
+    pose = np.array([5.0, 11.9, -np.pi / 2])
+    f.s = f.route.project(pose[:2])
+    step = Move(np.array([[5.0, 11.8, -np.pi / 2]]))
+    starter = _Starter([_Mind([Stop("blocked")]), _Mind([step, Stop("stalled")])])
+    starter.spent = 3  # the first local planner had started three recoveries when it gave up
+    g = _Guided(f, starter)
+    first = g.decide(Percept(5, pose, None, 100))
+    assert isinstance(first, Move) and first.recovery and g.detours == 1 and len(f.closed) == 1
+    assert starter.started == [0, 3]  # the second starts with the recoveries spent
+    # Every later local planner gives up at once: detours until no route is left or the retries are spent.
+    assert g.decide(Percept(6, pose, None, 99)).status in ("stalled", "looping")
+    assert 2 <= g.detours <= RECOVERY_RETRIES
+    assert _Guided(f, _Starter([_Mind([Stop("collision")])])).decide(Percept(0, pose, None, 9)) == Stop("collision")
