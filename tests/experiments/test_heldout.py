@@ -118,3 +118,18 @@ def test_the_command_refuses_a_bad_protocol_in_one_line(tmp_path, capsys):
     assert heldout.main(["--protocol", str(tmp_path / "absent.json")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and "unknown noise level 'loud'" in err[0] and "absent.json" in err[1]
+
+
+def test_the_committed_protocol_loads_and_holds_out_what_the_study_used():
+    """The committed protocol is valid, and none of its worlds or noise seeds is one the in-sample study or
+    the benchmark used: placements and generated worlds from seed 700000 (the study's are below 30 and
+    240), noise seeds from 70,000,000 (the study's below 1000 x 200)."""
+    p = heldout.load_protocol()
+    first, stop = p["worlds"]["placements"]["seeds"]
+    assert first >= 30 and stop - first == 30
+    g = p["worlds"]["generated"]
+    assert g["base_seed"] >= 240 and g["n"] + g["dense"] >= 300
+    assert p["noise"]["seed_base"] >= robustness.noise_seed(len(robustness.study_worlds()), max(robustness.SEEDS))
+    assert set(p["noise"]["levels"]) == set(robustness.LEVELS)
+    assert {c["id"] for c in p["claims"]} >= {"safe-collides-rarely", "fuzzy-does-not-matter", "dwa-route-collides-no-more"}
+    assert len(heldout.heldout_tasks(p, worlds=[(0, None)])) == len(p["planners"]) * len(p["noise"]["levels"])
