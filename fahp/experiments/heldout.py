@@ -27,7 +27,7 @@ from ..planners import registry
 from . import ablation, factory, generate, placements, robustness
 from .parallel import ordered_map
 
-__all__ = ["PROTOCOL", "CSV", "RULES", "METRICS", "load_protocol", "heldout_worlds", "build", "heldout_tasks",
+__all__ = ["PROTOCOL", "CSV", "RULES", "METRICS", "load_protocol", "heldout_worlds", "heldout_world", "build", "heldout_tasks",
            "run_heldout", "verdicts"]
 
 PROTOCOL = paths.DATA / "protocols" / "heldout.json"
@@ -102,6 +102,21 @@ def heldout_worlds(protocol: dict) -> list:
     places = [factory.PLACEMENT_WORLDS[hall](s) for hall in w["placements"]["halls"] for s in range(first, stop)]
     g = w["generated"]
     return list(enumerate(places + generate.default_worlds(g["n"], g["base_seed"], g["dense"])))
+
+
+def heldout_world(protocol: dict, index: int):
+    """World ``index`` of :func:`heldout_worlds` alone, without drawing the others (a subset run again)."""
+    w = protocol["worlds"]
+    first, stop = w["placements"]["seeds"]
+    halls, g = w["placements"]["halls"], w["generated"]
+    per, total = stop - first, (stop - first) * len(halls) + g["n"] + g["dense"]
+    index = validate.integer(index, "index", minimum=0)
+    if index >= total:
+        raise ValueError(f"index must be below the protocol's {total} worlds, got {index}")
+    if index < per * len(halls):
+        return factory.PLACEMENT_WORLDS[halls[index // per]](first + index % per)
+    j = index - per * len(halls)
+    return generate.generate_world(g["base_seed"] + j, kind=None if j < g["n"] else "dense")
 
 
 def build(label: str):

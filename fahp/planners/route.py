@@ -258,8 +258,7 @@ class RouteFollower:
     lookahead : float
         [m] carrot distance beyond the projection.
     margin : float
-        [m] the local planner's margin beyond the radius: the route keeps it where the map allows, and
-        a seen point within ``radius + margin`` of the route ahead blocks it.
+        [m] the local planner's margin beyond the radius: the route keeps it where the map allows.
 
     Attributes
     ----------
@@ -354,12 +353,16 @@ class RouteFollower:
             self.cells = np.union1d(self.cells, keys[new])
 
     def _blocked(self, pose, carrot) -> bool:
-        """Whether a seen point comes closer than the robot radius and margin to the route ahead or to robot -> carrot."""
+        """Whether a point seen since the route was planned comes closer than the robot radius to the route
+        ahead or to robot -> carrot (the body cannot pass it; the local planner keeps its margin). The
+        points seen before were planned round, or no route round them was found: they do not ask for the
+        same plan again."""
         piece = self.route.piece(self.s, self.s + self.robot.sensor_range)
         P = np.vstack([piece[:-1], pose[:2]])
         Q = np.vstack([piece[1:], carrot])
-        c = np.column_stack([self.seen, np.zeros(len(self.seen))])
-        return float(_nearest(P, Q, c).min()) < self.robot.radius + self.margin
+        fresh = self.seen[self.planned:]
+        c = np.column_stack([fresh, np.zeros(len(fresh))])
+        return len(fresh) > 0 and float(_nearest(P, Q, c).min()) < self.robot.radius
 
 
 def route_planner(method: str, name: str = "") -> Planner:

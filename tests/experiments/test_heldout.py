@@ -56,6 +56,10 @@ def test_worlds_and_tasks_follow_the_protocol(tmp_path):
     # none runs the first seed only; then typical at both seeds; planners innermost
     assert [(t[0], t[1], t[2], t[4]) for t in tasks[:2]] == [("none", 0, 0, "FAHP_safe"), ("none", 0, 0, "AHP_safe")]
     assert len(tasks) == 3 * 2 * (1 + 2)
+    for i, w in worlds:  # one world alone is the one of the whole list
+        assert heldout.heldout_world(p, i).obstacles == w.obstacles
+    with pytest.raises(ValueError, match="index must be below the protocol's 3 worlds, got 3"):
+        heldout.heldout_world(p, 3)
 
 
 def test_a_held_out_run_uses_the_protocols_noise_seeds(tmp_path):

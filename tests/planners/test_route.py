@@ -448,3 +448,18 @@ def test_a_given_up_local_planner_is_started_again_on_the_detour():
     assert g.decide(Percept(6, pose, None, 99)).status in ("stalled", "looping")
     assert 2 <= g.detours <= RECOVERY_RETRIES
     assert _Guided(f, _Starter([_Mind([Stop("collision")])])).decide(Percept(0, pose, None, 9)) == Stop("collision")
+
+
+def test_only_a_point_seen_since_the_plan_blocks_the_route():
+    """A seen point 0.29 m from the route blocks it once; after the plan (round it, or none found) the same
+    point does not ask for the same plan again (else every new point elsewhere re-plans it)."""
+    w = box_on_the_line()
+    f = RouteFollower(task_of(w), 2.0, margin=0.085)
+    pose = np.array([5.0, 18.0, -np.pi / 2])
+    carrot = f.route.carrot(0.0, 2.0)
+    f.seen = (f.route.point_at(1.0) + np.array([0.29, 0.0]))[None]
+    assert f._blocked(pose, carrot)
+    f.planned = 1
+    assert not f._blocked(pose, carrot)
+    f.seen = np.vstack([f.seen, f.route.point_at(1.5) + np.array([0.33, 0.0])])  # new, but beyond the radius
+    assert not f._blocked(pose, carrot)
