@@ -7,7 +7,7 @@
 the number of workers. :func:`summary` gives per level and planner the
 success and the collision rate with intervals by world, the median and
 5th-percentile minimum clearance and the shares of the path with a gap below
-0.1 m and 0.5 m. The study (11,000 runs) takes about 27 minutes on two cores, so
+0.1 m and 0.5 m. The study (11,000 runs) takes about half an hour on two cores, so
 ``python -m fahp.experiments.robustness`` writes ``data/results/robustness.csv``
 (``--extend`` runs only what the CSV lacks; a progress line every 500 runs); notebook
 11 reads it and re-runs a seeded subset against it."""
