@@ -185,7 +185,7 @@ class PointMap:
         coordinates, :class:`fahp.planners.frames.Rigid`), the points carried off the bounds forgotten;
         the moved points are kept one per 1 cm cell, in their order, as :meth:`add` keeps them."""
         out = PointMap(self.bounds, self.clearance, self._cell)
-        pts = np.asarray(transform(self._points.copy()), dtype=float).reshape(-1, 2)
+        pts = np.asarray(transform(self._points), dtype=float).reshape(-1, 2)
         x0, y0, x1, y1 = self.bounds
         out.add(pts[(pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)])
         return out

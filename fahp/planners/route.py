@@ -388,7 +388,7 @@ class _Local:
 
     def __init__(self, task: Task, begin, frame: str):
         self.task, self.begin, self.odom = task, begin, frame == "odom"
-        self.inner, self.frame = None, LocalFrame(task, self._start)
+        self.inner, self.frame, self.spent_before = None, None, 0  # set by each call
 
     def _start(self, task: Task):
         self.inner = self.begin(task)
@@ -529,9 +529,8 @@ class RoutePlanner:
             def begin(local_task):
                 return self.local.start(local_task, sense=sense, progress=progress)
 
-        local = _Local(task, begin, self.frame)
-        frame = local  # the closures above carry poses and points through the current local planner's frame
-        return _Guided(follower, local)
+        frame = _Local(task, begin, self.frame)  # the closures above carry poses and points through it
+        return _Guided(follower, frame)
 
 
 def route_project_reference(points, edges, s, xy, s_min=0.0, s_max=np.inf) -> float:

@@ -550,15 +550,18 @@ class _Revisits:
                     if (math.hypot(px - x, py - y) <= self.tol
                             and abs(wrap_angle(ph - h)) <= self.heading_tol):
                         count += 1
-        self.cells.setdefault((i, j), []).append((x, y, h))
+        self._put(x, y, h)
         return count
+
+    def _put(self, x: float, y: float, h: float) -> None:
+        self.cells.setdefault((math.floor(x / self.tol), math.floor(y / self.tol)), []).append((x, y, h))
 
     def moved(self, transform) -> "_Revisits":
         """The same poses, each moved by ``transform`` (a change of coordinates)."""
         out = _Revisits(self.tol, self.heading_tol)
         for cell in self.cells.values():
             for x, y, h in transform(np.array(cell)).tolist():
-                out.cells.setdefault((math.floor(x / out.tol), math.floor(y / out.tol)), []).append((x, y, h))
+                out._put(x, y, h)
         return out
 
 
