@@ -11,8 +11,8 @@ symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 :data:`SENSE_FLOOR`, :data:`SENSE_BEAMS`, :data:`MAP_KINDS`; docs/knowledge.md); and what
 noise asks of it (:data:`GOAL_TOLERANCE`, :data:`ARRIVAL_TOLERANCE`, :data:`MARGIN`, :data:`CLEARING_TOLERANCE`, :data:`RECOVERY_RETRIES`, :data:`BACKUP_SPEED`, :data:`STRETCH`, :data:`SAFE_DISTANCE`,
 :data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md); and what Table 8's "steep turns" count
-(:data:`STEEP_TURN_DEG`; docs/metrics.md).
-This module imports nothing of the package.
+(:data:`STEEP_TURN_DEG`; docs/metrics.md); and how a real scanner is read (:data:`R_S`,
+:data:`FACING_TOLERANCE`; docs/robot.md). This module imports nothing of the package.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import numpy as np
 
 __all__ = ["ROTATION", "COST_RULE", "O1", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
            "GOAL_TOLERANCE", "ARRIVAL_TOLERANCE", "MARGIN", "CLEARING_TOLERANCE", "RECOVERY_RETRIES", "BACKUP_SPEED", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
-           "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG"]
+           "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG", "R_S", "FACING_TOLERANCE"]
 
 #: The reading of the choices the paper leaves open in Eqs. 6, 14 and 16, **fitted to the paper's tables**
 #: (like the three-gap target bearing and the factory's length), selected after outcomes had been seen:
@@ -209,3 +209,16 @@ MAP_KINDS = frozenset({"wall", "station", "rack", "pillar"})
 #: path, a dense APF path and a unicycle trajectory are counted over the same distances; 30 degrees is
 #: a third of a right angle (docs/metrics.md, where the count is drawn against the threshold).
 STEEP_TURN_DEG = 30.0
+
+
+#: [m] r_s, the sensing boundary the candidates are placed from (Eqs. 12-13): the paper's 2 m. The simulated
+#: LRF sees exactly this far (:class:`fahp.sim.robot.LRF`'s default range); a real scanner sees farther
+#: (a SICK TiM5xx 25 m), and :class:`fahp.planners.navigator.Navigator` reads it at R_S unless the planner
+#: declares its own ``r_s``: the decision stays the paper's on any scanner.
+R_S = 2.0
+
+#: [rad] a sub-goal planner already faces a move whose heading is this close to its own and drives without
+#: turning first. The simulated LRF puts its middle beam exactly on the heading; a LaserScan's angles are
+#: float32 (about 1e-7 rad off float64's), and a turn of that size is no turn: a microradian, 2 micrometres
+#: of arc at r_s, far below any odometry's resolution.
+FACING_TOLERANCE = 1e-6

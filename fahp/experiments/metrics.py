@@ -20,8 +20,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import validate
-from ..model import STEEP_TURN_DEG
 from ..angles import wrap_angle
+from ..model import STEEP_TURN_DEG
 from ..sim.clearance import clearance, segments_clearance
 from ..sim.shapes import World
 

@@ -23,11 +23,11 @@ import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
 from .. import model, validate
+from ..sim.clearance import clearance
 from ..sim.geometry import segments_nearest
 from ..sim.loop import Move, Stop, Task
 from ..sim.lrf import can_scan, scan
 from ..sim.robot import Robot
-from ..sim.clearance import clearance
 from ..sim.shapes import Circle, Polygon, World
 from . import _kernels
 from .dwa import DWA

@@ -1,21 +1,22 @@
-"""The AHP / FAHP sub-goal planner (Sections 3, 6.1-6.2).
+"""The AHP / FAHP sub-goal planner (Sections 3, 6.1-6.2): its settings and its runs.
 
-One decision pipeline serves every method; they differ only in where the
-objective weights come from: ``"ahp"``: ``ahp_weights(rm)`` (Eqs. 2-3);
-``"fahp"``: ``extent_weights(fuzzify(rm, d))`` (Eqs. 19-28); ``"buckley"``:
-Buckley's geometric-mean fuzzy AHP, for comparison (all through
-:func:`fahp.decision.fuzzy.objective_weights`), or given directly
-(:meth:`Planner.from_weights`). Every cycle: find the safety zones of the scan,
-evaluate the three objectives of every feasible candidate (Eqs. 14, 16, 17),
-turn them into alternative weights (Eqs. 6-8) and pick the best (Eq. 10)
-(:func:`subgoal`); the robot then drives straight to it. :class:`Planner` runs
-in :func:`fahp.sim.loop.run` like every planner.
+One decision pipeline serves every method; they differ only in where the objective weights come from:
+``"ahp"``: ``ahp_weights(rm)`` (Eqs. 2-3); ``"fahp"``: ``extent_weights(fuzzify(rm, d))`` (Eqs. 19-28);
+``"buckley"``: Buckley's geometric-mean fuzzy AHP, for comparison (all through
+:func:`fahp.decision.fuzzy.objective_weights`), or given directly (:meth:`Planner.from_weights`).
+
+Read top to bottom: the :class:`Planner`; then a run, :func:`navigate`: each cycle one sub-goal decision
+(:func:`fahp.planners.cycle.search`, the candidates of the scan, their objectives and the AHP choice), the
+robot turns to face it, checks the move on the scan facing it and drives straight to it; :class:`_Run` keeps
+the memory of hit points, the loop test and the recovery. A real robot decides through the same run
+(:class:`fahp.planners.navigator.Navigator`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import warnings
+from dataclasses import dataclass, field, replace
 from typing import Callable, ClassVar, NamedTuple
 
 import numpy as np
@@ -23,25 +24,23 @@ import numpy as np
 from .. import model, validate
 from ..angles import wrap_angle
 from ..decision import ahp, fuzzy
-from ..decision.safety import FREE_TOL, SafetyMargin, safety_margin
+from ..decision.safety import FREE_TOL, SafetyMargin
 from ..sim.loop import Move, Stop, Task, run
 from ..sim.oracle import Oracle
 from ..sim.result import NavigationResult
 from ..sim.robot import LRF, Robot
 from ..sim.shapes import World
+from .cycle import Evaluation, candidate_radii, evaluate, objectives, search
 from .memory import PointMap, hit_points
 
-__all__ = ["PREFERENCES", "METHODS", "ROTATIONS", "O1_READINGS", "Planner", "Evaluation", "paper_runs",
-           "planner_meta", "objectives", "evaluate", "decision", "navigate", "LOOP_REVISITS", "RECOVERY_TURNS", "LOOP_DISTANCE",
-           "LOOP_HEADING", "feasible_beams", "candidate_radii", "Subgoal", "subgoal", "Decision", "trace"]
+__all__ = ["PREFERENCES", "METHODS", "ROTATIONS", "O1_READINGS", "Planner", "Evaluation", "evaluate", "objectives",
+           "candidate_radii", "feasible_beams", "search", "navigate", "trace", "paper_runs", "planner_meta",
+           "LOOP_REVISITS", "RECOVERY_TURNS", "LOOP_DISTANCE", "LOOP_HEADING"]
 
 METHODS = fuzzy.OBJECTIVE_METHODS
 
 #: The paper's two preferences: RM_dist (Eq. 29) and RM_safety (Eq. 30).
 PREFERENCES = {"dist": ahp.RM_DIST, "safety": ahp.RM_SAFETY}
-
-#: O1 and O2 are costs, O3 (the safety margin) a benefit.
-_BENEFIT = (False, False, True)
 
 #: How a move is known to be clear: from what the robot sensed (the model's), or from the truth (for comparison).
 FEASIBILITIES = ("sensed", "oracle")
@@ -139,6 +138,11 @@ class Planner:
         the look saw the rear free); ``"blocked"`` only after that fails, or
         after :data:`fahp.model.RECOVERY_RETRIES` recoveries in the run. Off
         by default; on for ``FAHP_safe`` and the route planners.
+    r_s : float or None
+        [m] the sensing boundary the candidates are placed from (Eqs. 12-13): a scanner that sees farther
+        is read as if it saw ``r_s`` (every reading clipped there, :meth:`robot`). Default None: the
+        sensor's own range (the simulated LRF's 2 m, the paper's);
+        :class:`fahp.planners.navigator.Navigator` reads a real scanner at :data:`fahp.model.R_S`.
 
     Attributes
     ----------
@@ -170,6 +174,7 @@ class Planner:
     o3: str = "margin"
     clearing: bool = False
     recovery: bool = False
+    r_s: float | None = None
     weights: np.ndarray = field(init=False, repr=False, compare=False)
     consistency: ahp.Consistency | None = field(init=False, repr=False, compare=False)
 
@@ -196,6 +201,8 @@ class Planner:
             raise ValueError("clearing and recovery act on the sensed memory: they need feasibility 'sensed'")
         if self.min_radius is not None:
             object.__setattr__(self, "min_radius", validate.positive(self.min_radius, "min_radius"))
+        if self.r_s is not None:
+            object.__setattr__(self, "r_s", validate.length(self.r_s, "r_s"))
         if self.cost not in ahp.COST_RULES:
             raise ValueError(f"cost must be one of {ahp.COST_RULES}, got {self.cost!r}")
         if self.method == "given":
@@ -233,6 +240,19 @@ class Planner:
         """What the planner decides from (:data:`fahp.sim.loop.KNOWLEDGE`): its scan and memory, or the truth."""
         return "full map" if self.feasibility == "oracle" else "scan + memory"
 
+    def robot(self, robot: Robot) -> Robot:
+        """``robot`` as the planner models it: its sensor's range cut to :attr:`r_s` when it sees farther
+        (``robot`` itself otherwise).
+
+        Raises
+        ------
+        ValueError
+            If ``r_s`` does not reach beyond the body's radius.
+        """
+        if self.r_s is None or self.r_s >= robot.sensor_range:
+            return robot
+        return replace(robot, sensor=replace(robot.sensor, range=self.r_s))
+
     def radii(self, robot: Robot) -> tuple[tuple[float, float], ...]:
         """``(reach, free_at)`` [m] of each candidate search: the candidates' distance and the reading a beam
         must have to be free for them, in the order the adaptive search tries them.
@@ -249,6 +269,7 @@ class Planner:
         ValueError
             If ``min_radius`` is less than 2 robot radii.
         """
+        robot = self.robot(robot)
         r_s, radius = robot.sensor_range, robot.radius
         base = (r_s,)
         if self.adaptive:
@@ -298,224 +319,40 @@ class Planner:
         return cls(method="given", given=tuple(np.asarray(weights, dtype=float).tolist()), **kw)
 
 
-class Evaluation(NamedTuple):
-    """One decision cycle, every intermediate kept for plotting and tests.
-
-    Attributes
-    ----------
-    angles : ndarray (beams,)
-        Absolute beam angles P_n [rad] (Eq. 11).
-    points : ndarray (beams, 2)
-        Candidates (Eqs. 12–13) at the cycle's reach [m].
-    free : ndarray of bool (beams,)
-        Beams free for them (reading at least the cycle's ``free_at``).
-    safety : ndarray (beams,)
-        Safety margin of every beam (rebuilt Eq. 17; 0 where blocked).
-    alternatives : ndarray of int (gamma,)
-        Beam indices (0-based) that are alternatives.
-    objectives : ndarray (gamma, 3)
-        O1 distance [m], O2 rotation [rad], O3 safety margin [-].
-    w_alter : ndarray (gamma, 3)
-        Alternative weights per objective (Eqs. 6–9).
-    scores : ndarray (gamma,)
-        ``w_alter @ w_obj`` (Eq. 10).
-    choice : int or None
-        Chosen beam index (0-based; the paper's alternative number is
-        ``choice + 1``), None if there is no alternative.
-    """
-
-    angles: np.ndarray
-    points: np.ndarray
-    free: np.ndarray
-    safety: np.ndarray
-    alternatives: np.ndarray
-    objectives: np.ndarray
-    w_alter: np.ndarray
-    scores: np.ndarray
-    choice: int | None
-
-    def ranking(self, k: int = 5) -> np.ndarray:
-        """The ``k`` best beam indices (0-based), best first; ties by beam order."""
-        order = np.argsort(-self.scores, kind="stable")[:k]
-        return self.alternatives[order]
-
-
-def paper_runs(world: World, methods=("ahp", "fahp"), max_steps: int = 400, **kw) -> dict:
-    """The paper's runs: each method with RM_dist and RM_safety, on the model's defaults.
-
-    ``**kw`` overrides :class:`Planner` fields (``d`` for the fuzzy methods
-    only), for sensitivity studies.
-
-    Returns
-    -------
-    dict
-        ``{"AHP_dist": (planner, NavigationResult), ...}`` in the order of Table 8.
-    """
-    runs = {}
-    for method in methods:
-        for pref in PREFERENCES:
-            p = Planner(method, pref, **({k: v for k, v in kw.items() if k != "d"} if method == "ahp" else kw))
-            runs[p.name] = (p, navigate(world, p, max_steps=max_steps))
-    return runs
-
-
-def planner_meta(p: Planner) -> dict:
-    """The settings of a planner, for the result JSON."""
-    return {"method": p.method, "weights": [round(float(w), 9) for w in p.weights],
-            "d": p.d, "rotation": p.rotation, "cost": p.cost, "equal": p.equal, "o1": p.o1, "o3": p.o3,
-            "margin": p.margin, "adaptive": p.adaptive}
-
-
-def objectives(pose, goal, rel, sensor_range: float, rotation: str = model.ROTATION,
-               o1_reading: str = "distance") -> tuple[np.ndarray, np.ndarray]:
-    """Objectives O1 (Eq. 14, or its excess) and O2 (Eq. 16, two readings) of candidates on the sensing boundary.
+def feasible_beams(oracle: Oracle, robot: Robot, pose, ranges, reach: float | None = None) -> np.ndarray:
+    """Free beams whose straight move keeps the robot's radius clear of every obstacle.
 
     Parameters
     ----------
-    pose : array_like (3,)
-        Robot pose ``(x_r, y_r, theta_r)`` [m, m, rad].
-    goal : array_like (2,)
-        Target ``(x_t, y_t)`` [m].
-    rel : ndarray (k,)
-        Candidate angles relative to the heading, ``P_n - theta_r`` [rad] (Eq. 11).
-    sensor_range : float
-        ``r_s`` [m]: the candidates lie at this distance (Eqs. 12–13).
-    rotation : {"turn", "printed"}
-    o1_reading : {"distance", "excess"}
-        :data:`O1_READINGS`: the distance itself, or less the least any candidate can have,
-        ``max(D - r_s, 0)``.
-
-    Returns
-    -------
-    o1, o2 : ndarray (k,)
-        Distance from each candidate to the target (or its excess) [m] and rotation [rad],
-        both costs, ``>= 0``.
-
-    Notes
-    -----
-    Eq. 14 is evaluated by the law of cosines in the triangle robot,
-    candidate, target — ``|t - p_n|^2 = D^2 + r_s^2 - 2 D r_s cos(P_n - phi)``
-    with ``D`` and ``phi`` the target's distance and bearing — which needs
-    no candidate coordinates and keeps the decision cycle short.
-    """
-    x, y, th = float(pose[0]), float(pose[1]), float(pose[2])
-    dx, dy = float(goal[0]) - x, float(goal[1]) - y
-    dist = math.hypot(dx, dy)
-    off = rel - (math.atan2(dy, dx) - th)
-    o1 = np.sqrt(np.maximum((dist * dist + sensor_range * sensor_range) - (2.0 * dist * sensor_range) * np.cos(off), 0.0))
-    if o1_reading == "excess":  # the least |t - p_n| on the circle of radius r_s is max(D - r_s, 0)
-        o1 = np.maximum(o1 - max(dist - sensor_range, 0.0), 0.0)
-    if rotation == "turn":
-        return o1, np.abs(rel)
-    p = th + rel
-    bearing = np.arctan2(dy - sensor_range * np.sin(p), dx - sensor_range * np.cos(p))
-    return o1, np.abs(wrap_angle(bearing - th))
-
-
-def _check_scan(ranges, lrf: LRF) -> np.ndarray:
-    r = validate.array(ranges, "ranges")
-    if r.shape != (lrf.beams,):
-        raise ValueError(f"ranges must have shape ({lrf.beams},) for this LRF, got {r.shape}")
-    if r.min() < 0:
-        raise ValueError(f"ranges must be >= 0, got min {r.min():g}")
-    return r
-
-
-def _cycle(planner: Planner, pose, ranges, goal, reach: float, free_at: float, radius: float, lrf: LRF, feasible,
-           pairwise: bool = False, o3=None):
-    """The decision cycle proper, on checked inputs; everything O(beams), no Python loop over beams.
-
-    Candidates at ``reach`` on the beams reading at least ``free_at`` (and ``feasible``, a mask, if
-    given). Returns ``(free, alt, o, w_alter)``: free beams, the alternatives' beam indices, their
-    objectives ``(3, gamma)`` (O1, O2, O3 = safety margin, or ``o3`` per beam if given, > 0 where
-    feasible) and alternative weights ``(3, gamma)``
-    (None, None if there is no alternative). The argmax of Eq. 10 is
-    ``ahp.decide(w_alter.T, planner.weights, validate=False)``.
-    """
-    free = ranges >= free_at - FREE_TOL
-    alt = np.flatnonzero(free if feasible is None else free & feasible)
-    if alt.size == 0:
-        return free, alt, None, None
-    o = np.empty((3, alt.size))
-    o[0], o[1] = objectives(pose, goal, lrf.relative_angles[alt], reach, planner.rotation, planner.o1)
-    o[2] = safety_margin(free, lrf.resolution, reach, radius, planner.safety, beams=alt) if o3 is None else o3[alt]
-    eps = model.cost_epsilon(radius, reach) if planner.cost == "epsilon" else (0.0, 0.0, 0.0)
-    if pairwise:  # the explicit gamma x gamma matrices of Eqs. 6-8, for reference and benchmarks
-        w_alter = np.array([ahp.alternative_weights_pairwise(o[j], benefit=b, cost=planner.cost, epsilon=e)
-                            for j, (b, e) in enumerate(zip(_BENEFIT, eps))])
-    else:  # SM >= SM_min > 0 on every free beam, the costs are finite and >= 0: no validation
-        w_alter = ahp.alternative_weights_rows(o, _BENEFIT, cost=planner.cost, epsilon=eps, validate=False)
-    return free, alt, o, w_alter
-
-
-def decision(planner: Planner, pose, ranges, target, reach: float, free_at: float, radius: float, lrf: LRF,
-             feasible=None, pairwise: bool = False, o3=None) -> tuple[int, float] | None:
-    """The sub-goal decision of one cycle at candidate radius ``reach``: ``(beam, its safety margin)`` or None.
-
-    The computation of :func:`evaluate` (Eqs. 6-17, argmax of Eq. 10, ties to
-    the lowest beam) on a checked scan, returning only the choice: the hot path
-    of every decision (:func:`subgoal`), whose speed the benchmarks measure.
-    ``pairwise=True`` builds the explicit gamma x gamma matrices of Eqs. 6-8
-    instead of the O(gamma) form (same choice, for reference and benchmarks); ``o3`` (beams,), O3 of every
-    beam when it is not the safety margin.
-    """
-    _, alt, o, w_alter = _cycle(planner, pose, ranges, target, reach, free_at, radius, lrf, feasible, pairwise, o3)
-    if o is None:
-        return None
-    k = ahp.decide(w_alter.T, planner.weights, validate=False).index
-    return int(alt[k]), float(o[2, k])
-
-
-def evaluate(planner: Planner, pose, ranges, goal, robot: Robot, reach: float | None = None,
-             free_at: float | None = None, feasible=None, o3=None) -> Evaluation:
-    """Run one decision cycle on a scan (Eqs. 6-17), keeping every intermediate.
-
-    Parameters
-    ----------
-    planner : Planner
-    pose : array_like (3,)
-        ``(x, y, theta)`` [m, m, rad].
-    ranges : array_like (beams,)
-        The scan of ``robot.sensor`` [m].
-    goal : array_like (2,)
-        Target [m].
+    oracle : Oracle
+        The true world's clearance (:meth:`fahp.sim.oracle.Oracle.segments_clearance`).
     robot : Robot
-        Its radius and sensor.
-    reach, free_at : float, optional
-        [m] the candidates' distance and the reading a beam needs to be free;
-        default the planner's first :meth:`Planner.radii`.
-    feasible : array_like of bool (beams,), optional
-        Extra mask of beams the robot's body can travel along; default all.
-    o3 : array_like (beams,), optional
-        O3 of every beam when the planner's O3 is not the safety margin (the move clearance).
+        Its radius and sensor [m].
+    pose : array_like, shape (3,)
+        Robot pose ``(x, y, heading)`` [m, m, rad].
+    ranges : ndarray, shape (B,)
+        Beam ranges of ``robot.sensor`` [m].
+    reach : float, optional
+        [m] distance of the candidates, ``<= robot.sensor_range``; default the
+        sensing range (Eqs. 12-13). The adaptive radius passes a smaller one.
 
     Returns
     -------
-    Evaluation
-
-    Raises
-    ------
-    ValueError
-        If the scan does not match the LRF or has non-finite or negative ranges.
+    ndarray of bool, shape (B,)
+        True where the beam is free to ``reach`` and the straight segment to
+        its end keeps slightly more than ``robot.radius`` clearance.
     """
-    pose = np.asarray(pose, dtype=float)
-    lrf, radius = robot.sensor, robot.radius
-    ranges = _check_scan(ranges, lrf)
-    first = planner.radii(robot)[0]
-    reach = first[0] if reach is None else float(reach)
-    free_at = (first[1] - first[0] + reach) if free_at is None else float(free_at)
-    feasible = None if feasible is None else np.asarray(feasible, dtype=bool)
-    o3 = None if o3 is None else np.asarray(o3, dtype=float)
-    free, alt, o, w_alter = _cycle(planner, pose, ranges, goal, reach, free_at, radius, lrf, feasible, o3=o3)
-    sm = safety_margin(free, lrf.resolution, reach, radius, planner.safety) if o3 is None else np.where(free, o3, 0.0)
-    angles = pose[2] + lrf.relative_angles
-    c, s = lrf.directions(pose[2])
-    points = pose[:2] + reach * np.column_stack((c, s))
-    if o is None:
-        empty = np.zeros((0, 3))
-        return Evaluation(angles, points, free, sm, alt, empty, empty, np.zeros(0), None)
-    best = ahp.decide(w_alter.T, planner.weights, validate=False)  # Eq. 10, as in decision(): ties to the lowest beam
-    return Evaluation(angles, points, free, sm, alt, o.T, w_alter.T, best.scores, int(alt[best.index]))
+    r_s = robot.sensor_range if reach is None else reach
+    free = ranges >= r_s - FREE_TOL
+    feasible = np.zeros_like(free)
+    if free.any():
+        c, s = robot.sensor.directions(pose[2])
+        ends = np.column_stack((pose[0] + r_s * c[free], pose[1] + r_s * s[free]))
+        starts = np.broadcast_to(pose[:2], ends.shape)
+        # A small margin keeps the judge's tolerance from ever being the deciding factor.
+        need = robot.radius * (1 + 1e-6) + 1e-9
+        feasible[free] = oracle.segments_clearance(starts, ends, cap=2 * need) >= need
+    return feasible
 
 
 #: A sub-goal planner is ``"looping"`` once its pose comes within
@@ -534,41 +371,10 @@ LOOP_HEADING = math.radians(1.0)
 RECOVERY_TURNS = 4
 
 
-class _Revisits:
-    """Counts, for each new pose, the earlier poses at nearly the same place and heading (a spatial hash)."""
-
-    def __init__(self, tol: float, heading_tol: float):
-        self.tol, self.heading_tol, self.cells = tol, heading_tol, {}
-
-    def add(self, pose) -> int:
-        x, y, h = float(pose[0]), float(pose[1]), float(pose[2])
-        i, j = math.floor(x / self.tol), math.floor(y / self.tol)
-        count = 0
-        for di in (-1, 0, 1):
-            for dj in (-1, 0, 1):
-                for px, py, ph in self.cells.get((i + di, j + dj), ()):
-                    if (math.hypot(px - x, py - y) <= self.tol
-                            and abs(wrap_angle(ph - h)) <= self.heading_tol):
-                        count += 1
-        self._put(x, y, h)
-        return count
-
-    def _put(self, x: float, y: float, h: float) -> None:
-        self.cells.setdefault((math.floor(x / self.tol), math.floor(y / self.tol)), []).append((x, y, h))
-
-    def moved(self, transform) -> "_Revisits":
-        """The same poses, each moved by ``transform`` (a change of coordinates)."""
-        out = _Revisits(self.tol, self.heading_tol)
-        for cell in self.cells.values():
-            for x, y, h in transform(np.array(cell)).tolist():
-                out._put(x, y, h)
-        return out
-
-
 def navigate(world: World, planner: Planner, max_steps: int | None = None) -> NavigationResult:
     """Drive from ``world.start`` to ``world.goal`` by repeated sub-goal decisions: :func:`fahp.sim.loop.run`.
 
-    Each cycle the robot chooses a sub-goal from its scan (:func:`subgoal`),
+    Each cycle the robot chooses a sub-goal from its scan (:func:`search`),
     turns in place to face it, checks the move on the scan it then takes, and
     drives straight to it; once the goal is within sensing range and the move
     towards it is clear, it heads straight there (in one move within the
@@ -586,7 +392,10 @@ class _Run:
 
     def __init__(self, planner: Planner, task: Task, target: Callable | None, record: list | None = None):
         self.planner, self.task, self.target, self.record = planner, task, target, record
-        robot = task.robot
+        robot = planner.robot(task.robot)
+        self.robot = robot  # the robot as the planner models it: its sensor read at most r_s
+        self.clip = robot.sensor_range if robot is not task.robot else None
+        self.last: Evaluation | None = None  # the cycle of the latest sub-goal decision (the navigator's)
         self.revisits = _Revisits(LOOP_DISTANCE * robot.radius, LOOP_HEADING)
         self.revisits.add(task.start)
         self.sensed = planner.feasibility == "sensed"
@@ -600,10 +409,15 @@ class _Run:
         self.episodes = 0  # recoveries started in the run
 
     def decide(self, percept) -> Move | Stop:
-        pose, ranges = percept.pose, percept.ranges
-        hits = hit_points(pose, ranges, self.task.robot.sensor) if self.sensed else np.zeros((0, 2))
-        if self.planner.clearing:
-            self.memory.clear_beams(pose, ranges, self.task.robot.sensor, model.CLEARING_TOLERANCE)
+        pose, ranges, valid = percept.pose, percept.ranges, getattr(percept, "valid", None)
+        sensor = self.robot.sensor
+        if self.clip is not None:  # a scanner that sees farther than r_s, read as the model's LRF
+            ranges = np.minimum(ranges, self.clip)
+        self.last = None
+        hits = hit_points(pose, ranges, sensor) if self.sensed else np.zeros((0, 2))
+        if self.planner.clearing:  # a beam without a valid reading clears nothing
+            self.memory.clear_beams(pose, ranges if valid is None else np.where(valid, ranges, 0.0), sensor,
+                                    model.CLEARING_TOLERANCE)
         self.memory.add(hits)
         if self.pending is not None:  # turned to face it: move if the scan facing it shows the move clear
             nxt, safety = self.pending
@@ -618,25 +432,18 @@ class _Run:
         nxt, safety = self._goal(pose, hits), None
         if nxt is None:
             target = self.goal if self.target is None else self.target(pose, ranges)
-            masks, clear = {}, {}
-
-            def feasible(reach, free_at):
-                masks[reach] = self._feasible(pose, ranges, hits, reach)
-                return masks[reach]
-
-            def o3(reach):
-                clear[reach] = self._clearance(pose, hits, reach)
-                return clear[reach]
-
-            step = subgoal(self.planner, pose, ranges, target, self.task.robot, feasible,
-                           o3 if self.planner.o3 == "clearance" else None)
-            if step is None:
+            ev = search(self.planner, pose, ranges, target, self.robot,
+                        lambda reach, free_at: self._feasible(pose, ranges, hits, reach),
+                        (lambda reach: self._clearance(pose, hits, reach)) if self.planner.o3 == "clearance" else None,
+                        valid)
+            self.last = ev
+            if ev.choice is None:
                 return self._recover(pose, hits) if self.planner.recovery else Stop("blocked")
-            nxt, safety = step.pose, step.safety
+            nxt, safety = ev.subgoal, ev.choice_safety
             if self.record is not None:
-                self.record.append(Decision(pose.copy(), ranges.copy(), np.asarray(target, dtype=float).copy(),
-                                            step.reach, step.free_at, masks[step.reach], clear.get(step.reach)))
-        if self.sensed and nxt[2] != pose[2]:
+                self.record.append(replace(ev, pose=pose.copy(), ranges=ranges.copy(),
+                                           target=np.asarray(target, dtype=float).copy()))
+        if self.sensed and abs(wrap_angle(nxt[2] - pose[2])) > model.FACING_TOLERANCE:
             self.pending = (nxt, safety)
             return Move(np.array([[pose[0], pose[1], nxt[2]]]))  # turn in place; the disc sweeps nothing new
         return self._move(nxt, safety)
@@ -675,7 +482,7 @@ class _Run:
         once, a body length straight back if the memory (refilled by the look) has the move clear. At most
         :data:`fahp.model.RECOVERY_RETRIES` recoveries a run.
         """
-        robot = self.task.robot
+        robot = self.robot
         if self.turns == 0:
             if not self.backed:
                 self.episodes += 1
@@ -698,7 +505,7 @@ class _Run:
     def _goal(self, pose, hits) -> np.ndarray | None:
         """The next pose straight towards the goal once it is within sensing range and the move is clear,
         else None: the goal itself within the candidates' reach, else the point that far towards it."""
-        robot, goal = self.task.robot, self.goal
+        robot, goal = self.robot, self.goal
         to_goal = goal - pose[:2]
         heading = float(wrap_angle(np.arctan2(to_goal[1], to_goal[0])))
         if self.sensed:
@@ -717,28 +524,58 @@ class _Run:
     def _clearance(self, pose, hits, reach: float) -> np.ndarray:
         """O3 of ``FAHP_safe``: each beam's move clearance from the sensed points beyond the body's radius [m],
         at most :data:`fahp.model.CLEARANCE_CAP` (> 0 wherever the move is feasible)."""
-        radius = self.task.robot.radius
-        slack = self.memory.capsules_slack(pose, self.task.robot.sensor, reach, self.kappa,
+        radius = self.robot.radius
+        slack = self.memory.capsules_slack(pose, self.robot.sensor, reach, self.kappa,
                                            radius + model.CLEARANCE_CAP, hits)
         return slack - radius
 
     def _feasible(self, pose, ranges, hits, reach: float) -> np.ndarray:
         if self.sensed:
-            return ~self.memory.capsules_blocked(pose, self.task.robot.sensor, reach, self.r0, self.kappa, hits)
-        return feasible_beams(self.task.oracle, self.task.robot, pose, ranges, reach)
+            return ~self.memory.capsules_blocked(pose, self.robot.sensor, reach, self.r0, self.kappa, hits)
+        return feasible_beams(self.task.oracle, self.robot, pose, ranges, reach)
 
 
-class Decision(NamedTuple):
-    """The inputs of one sub-goal decision of a run (:func:`trace`): pose [m, m, rad], scan [m], the point it
-    headed for [m], the candidates' distance and free reading [m], and the mask of moves found clear."""
+class _Revisits:
+    """Counts, for each new pose, the earlier poses at nearly the same place and heading (a spatial hash)."""
 
-    pose: np.ndarray
-    ranges: np.ndarray
-    target: np.ndarray
-    reach: float
-    free_at: float
-    feasible: np.ndarray
-    o3: np.ndarray | None = None
+    def __init__(self, tol: float, heading_tol: float):
+        self.tol, self.heading_tol, self.cells = tol, heading_tol, {}
+
+    def add(self, pose) -> int:
+        x, y, h = float(pose[0]), float(pose[1]), float(pose[2])
+        i, j = math.floor(x / self.tol), math.floor(y / self.tol)
+        count = 0
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                for px, py, ph in self.cells.get((i + di, j + dj), ()):
+                    if (math.hypot(px - x, py - y) <= self.tol
+                            and abs(wrap_angle(ph - h)) <= self.heading_tol):
+                        count += 1
+        self._put(x, y, h)
+        return count
+
+    def _put(self, x: float, y: float, h: float) -> None:
+        self.cells.setdefault((math.floor(x / self.tol), math.floor(y / self.tol)), []).append((x, y, h))
+
+    def moved(self, transform) -> "_Revisits":
+        """The same poses, each moved by ``transform`` (a change of coordinates)."""
+        out = _Revisits(self.tol, self.heading_tol)
+        for cell in self.cells.values():
+            for x, y, h in transform(np.array(cell)).tolist():
+                out._put(x, y, h)
+        return out
+
+
+def trace(world: World, planner: Planner, max_steps: int | None = None) -> tuple[NavigationResult, list, list]:
+    """:func:`navigate`, with the :class:`Evaluation` of every sub-goal decision it drove (a choice refused on
+    the scan taken after turning to face it is left out), each holding the inputs it decided from.
+
+    Returns ``(result, evaluations, evaluations)``: the run is :func:`navigate`'s; the list is given twice,
+    as the decisions' inputs and as their evaluations were before they became one type (the third item is
+    kept for one version)."""
+    record: list = []
+    result = run(world, _Recording(planner, record), max_steps=max_steps)
+    return result, record, record
 
 
 class _Recording:
@@ -754,90 +591,11 @@ class _Recording:
         return self._planner.start(task, record=self._record)
 
 
-def trace(world: World, planner: Planner, max_steps: int | None = None) -> tuple[NavigationResult, list, list]:
-    """:func:`navigate`, the inputs of every sub-goal decision it drove (:class:`Decision`; a choice refused
-    on the scan taken after turning to face it is left out) and their
-    :class:`Evaluation` (recomputed from those inputs: the same choices). The run is :func:`navigate`'s."""
-    record: list = []
-    result = run(world, _Recording(planner, record), max_steps=max_steps)
-    evs = [evaluate(planner, d.pose, d.ranges, d.target, world.robot, d.reach, d.free_at, d.feasible, d.o3)
-           for d in record]
-    return result, record, evs
-
-
-def feasible_beams(oracle: Oracle, robot: Robot, pose, ranges, reach: float | None = None) -> np.ndarray:
-    """Free beams whose straight move keeps the robot's radius clear of every obstacle.
-
-    Parameters
-    ----------
-    oracle : Oracle
-        The true world's clearance (:meth:`fahp.sim.oracle.Oracle.segments_clearance`).
-    robot : Robot
-        Its radius and sensor [m].
-    pose : array_like, shape (3,)
-        Robot pose ``(x, y, heading)`` [m, m, rad].
-    ranges : ndarray, shape (B,)
-        Beam ranges of ``robot.sensor`` [m].
-    reach : float, optional
-        [m] distance of the candidates, ``<= robot.sensor_range``; default the
-        sensing range (Eqs. 12-13). The adaptive radius passes a smaller one.
-
-    Returns
-    -------
-    ndarray of bool, shape (B,)
-        True where the beam is free to ``reach`` and the straight segment to
-        its end keeps slightly more than ``robot.radius`` clearance.
-    """
-    r_s = robot.sensor_range if reach is None else reach
-    free = ranges >= r_s - FREE_TOL
-    feasible = np.zeros_like(free)
-    if free.any():
-        c, s = robot.sensor.directions(pose[2])
-        ends = np.column_stack((pose[0] + r_s * c[free], pose[1] + r_s * s[free]))
-        starts = np.broadcast_to(pose[:2], ends.shape)
-        # A small margin keeps the judge's tolerance from ever being the deciding factor.
-        need = robot.radius * (1 + 1e-6) + 1e-9
-        feasible[free] = oracle.segments_clearance(starts, ends, cap=2 * need) >= need
-    return feasible
-
-
-def candidate_radii(sensor_range: float, min_radius: float) -> tuple[float, ...]:
-    """The candidate radii of the adaptive search: ``r_s, r_s/2, r_s/4, ...`` while > ``min_radius``, then it.
-
-    Examples
-    --------
-    >>> candidate_radii(2.0, 0.6)
-    (2.0, 1.0, 0.6)
-    >>> candidate_radii(2.0, 0.5)
-    (2.0, 1.0, 0.5)
-    >>> candidate_radii(2.0, 2.5)
-    (2.0,)
-    """
-    out = [float(sensor_range)]
-    while out[-1] / 2 > min_radius:
-        out.append(out[-1] / 2)
-    if min_radius < out[-1]:
-        out.append(float(min_radius))
-    return tuple(out)
-
+# Deprecated entries, kept for one version: one decision now has one entry (evaluate, and search for the
+# radius search), and one result type (Evaluation).
 
 class Subgoal(NamedTuple):
-    """One sub-goal decision of the navigation loop.
-
-    Attributes
-    ----------
-    beam : int
-        Chosen beam (0-based).
-    reach : float
-        [m] candidate radius it was chosen at (the first of :meth:`Planner.radii` unless the adaptive
-        search shrank it).
-    free_at : float
-        [m] the reading its beam needed to be free.
-    pose : ndarray (3,)
-        The sub-goal: ``reach`` along the beam, heading along it [m, m, rad].
-    safety : float
-        Its safety margin O3 (rebuilt Eq. 17 at radius ``reach``).
-    """
+    """Deprecated with :func:`subgoal`: a sub-goal decision as ``(beam, reach, free_at, pose, safety)``."""
 
     beam: int
     reach: float
@@ -846,34 +604,54 @@ class Subgoal(NamedTuple):
     safety: float
 
 
+def _deprecated(old: str, new: str) -> None:
+    warnings.warn(f"fahp.planners.subgoal.{old} is deprecated; use {new}", DeprecationWarning, stacklevel=3)
+
+
+def decision(planner: Planner, pose, ranges, target, reach: float, free_at: float, radius: float, lrf: LRF,
+             feasible=None, pairwise: bool = False, o3=None) -> tuple[int, float] | None:
+    """Deprecated: ``(beam, its O3)`` of one cycle, or None; use :func:`evaluate` (``choice``, ``choice_safety``)."""
+    _deprecated("decision", "evaluate(...).choice and .choice_safety")
+    ev = evaluate(planner, pose, ranges, target, Robot(radius, lrf), reach, free_at, feasible, o3, pairwise=pairwise)
+    return None if ev.choice is None else (ev.choice, ev.choice_safety)
+
+
 def subgoal(planner: Planner, pose, ranges, target, robot: Robot, feasible: Callable,
             o3: Callable | None = None) -> Subgoal | None:
-    """The sub-goal of one cycle from a scan, or None (``blocked``); the body fits on the move to it.
+    """Deprecated: the radius search as a :class:`Subgoal`, or None; use :func:`search` (an :class:`Evaluation`)."""
+    _deprecated("subgoal", "search(...), an Evaluation")
+    ev = search(planner, np.asarray(pose, dtype=float), ranges, target, robot, feasible, o3)
+    return None if ev.choice is None else Subgoal(ev.choice, ev.reach, ev.free_at, ev.subgoal, ev.choice_safety)
 
-    A candidate at radius ``reach`` is an alternative when its beam reads at
-    least ``free_at`` and ``feasible(reach, free_at)`` (a mask over the beams)
-    holds for it, for each ``(reach, free_at)`` of :meth:`Planner.radii` in
-    turn; the first radius with an alternative wins. O1, O2 and the safety
-    margin are evaluated at ``reach`` (the safety zones are the runs of free
-    beams and their arc lengths are measured on the circle of radius ``reach``);
-    ``o3(reach)``, when given, is O3 of every beam in place of the margin.
 
-    Raises
-    ------
-    ValueError
-        If ``planner.min_radius`` is less than 2 robot radii.
+def __getattr__(name):
+    if name == "Decision":  # the record of a decision's inputs, now part of its Evaluation
+        _deprecated("Decision", "fahp.planners.subgoal.Evaluation, which holds the inputs too")
+        return Evaluation
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def paper_runs(world: World, methods=("ahp", "fahp"), max_steps: int = 400, **kw) -> dict:
+    """The paper's runs: each method with RM_dist and RM_safety, on the model's defaults.
+
+    ``**kw`` overrides :class:`Planner` fields (``d`` for the fuzzy methods
+    only), for sensitivity studies.
+
+    Returns
+    -------
+    dict
+        ``{"AHP_dist": (planner, NavigationResult), ...}`` in the order of Table 8.
     """
-    radius, lrf = robot.radius, robot.sensor
-    pose = np.asarray(pose, dtype=float)
-    for reach, free_at in planner.radii(robot):
-        mask = feasible(reach, free_at)
-        chosen = decision(planner, pose, ranges, target, reach, free_at, radius, lrf, mask,
-                          o3=None if o3 is None else o3(reach))
-        if chosen is None:
-            continue
-        beam, safety = chosen
-        heading = pose[2] + lrf.relative_angles[beam]
-        nxt = np.array([pose[0] + reach * np.cos(heading), pose[1] + reach * np.sin(heading),
-                        float(wrap_angle(heading))])
-        return Subgoal(beam, reach, free_at, nxt, safety)
-    return None
+    runs = {}
+    for method in methods:
+        for pref in PREFERENCES:
+            p = Planner(method, pref, **({k: v for k, v in kw.items() if k != "d"} if method == "ahp" else kw))
+            runs[p.name] = (p, navigate(world, p, max_steps=max_steps))
+    return runs
+
+
+def planner_meta(p: Planner) -> dict:
+    """The settings of a planner, for the result JSON."""
+    return {"method": p.method, "weights": [round(float(w), 9) for w in p.weights],
+            "d": p.d, "rotation": p.rotation, "cost": p.cost, "equal": p.equal, "o1": p.o1, "o3": p.o3,
+            "margin": p.margin, "adaptive": p.adaptive}

@@ -32,7 +32,7 @@ from .result import NavigationResult
 from .robot import Robot
 from .shapes import World
 
-__all__ = ["KNOWLEDGE", "Task", "Percept", "Move", "Stop", "Planner", "Mind", "known_map", "MIN_CAP", "budget_cap", "arrival_tolerance", "run"]
+__all__ = ["KNOWLEDGE", "Task", "Percept", "Move", "Stop", "Planner", "Mind", "known_map", "MIN_CAP", "budget_cap", "arrival_tolerance", "duration", "run"]
 
 #: What a planner may know besides its pose and the goal: its current scan; the scan and its memory of
 #: earlier scans; those and the building's map (the obstacles of :data:`fahp.model.MAP_KINDS`); the full
@@ -83,6 +83,9 @@ class Percept(NamedTuple):
     odom : ndarray (3,) or None
         The pose in the odometry frame (:meth:`fahp.sim.noise.Channel.odometry`): the dead reckoning,
         which drifts but never jumps when the localiser corrects ``pose``; None when it is ``pose`` itself.
+    valid : ndarray of bool (beams,) or None
+        Which beams have a valid reading (a real scanner's, REP 117: :mod:`fahp.planners.navigator`); None
+        when every beam has one (the simulator's scans).
     """
 
     step: int
@@ -90,6 +93,7 @@ class Percept(NamedTuple):
     ranges: np.ndarray | None
     steps_left: int
     odom: np.ndarray | None = None
+    valid: np.ndarray | None = None
 
 
 class Move(NamedTuple):
@@ -297,7 +301,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         if channel is not None:  # commanded from the estimate, executed from the truth
             poses, moved = channel.execute(seen, pose, action.poses, action.sweep)
             action = action._replace(poses=poses, sweep=moved)
-            elapsed = _duration(planner, robot, pose, action)
+            elapsed = duration(planner, robot, pose, action)
         sweep = np.vstack([pose[None, :2], action.poses[:, :2]]) if action.sweep is None else action.sweep
         try:
             guard.check(sweep)
@@ -342,7 +346,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         arrival_error=error)
 
 
-def _duration(planner, robot: Robot, pose: np.ndarray, action: Move) -> float:
+def duration(planner, robot: Robot, pose: np.ndarray, action: Move) -> float:
     """[s] how long a move takes: its cycles for a timed planner, else its length at ``v_max`` and its
     turns at ``omega_max``."""
     if planner.dt is not None:

@@ -30,17 +30,22 @@ class LRF:
         heading). With ``fov = 2*pi`` the first and last beam coincide.
     range : float
         Detection range r_s [m], > 0. Default 2.0 (the paper's sensing boundary).
+    angle_min : float or None
+        [rad] angle of the first beam relative to the heading; default ``-fov/2`` (a field centred on
+        the heading, the paper's). A scanner whose field is not centred (a LaserScan's ``angle_min``)
+        gives it here; the beams then run from ``angle_min`` to ``angle_min + fov``.
 
     Raises
     ------
     ValueError
-        If ``beams`` is not an integer >= 2, ``fov`` is outside (0, 2*pi] or
-        ``range`` is not finite and > 0.
+        If ``beams`` is not an integer >= 2, ``fov`` is outside (0, 2*pi], ``range`` is not finite
+        and > 0, or ``angle_min`` is not finite.
     """
 
     beams: int = 501
     fov: float = np.pi
     range: float = 2.0
+    angle_min: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "beams", validate.integer(self.beams, "beams", minimum=2))
@@ -49,6 +54,8 @@ class LRF:
             raise ValueError(f"fov must be in (0, 2*pi], got {fov:g}")
         object.__setattr__(self, "fov", fov)
         object.__setattr__(self, "range", validate.length(self.range, "sensor range"))
+        if self.angle_min is not None:
+            object.__setattr__(self, "angle_min", validate.finite(self.angle_min, "angle_min"))
 
     @property
     def resolution(self) -> float:
@@ -57,8 +64,10 @@ class LRF:
 
     @cached_property
     def relative_angles(self) -> np.ndarray:
-        """Beam angles relative to the heading [rad], ``-fov/2 + resolution * (n - 1)``, shape (beams,)."""
-        out = -self.fov / 2 + self.resolution * np.arange(self.beams)
+        """Beam angles relative to the heading [rad], ``angle_min + resolution * (n - 1)`` (``angle_min``
+        ``-fov/2`` by default), shape (beams,)."""
+        first = -self.fov / 2 if self.angle_min is None else self.angle_min
+        out = first + self.resolution * np.arange(self.beams)
         out.setflags(write=False)
         return out
 

@@ -6,7 +6,6 @@ import collections
 
 import numpy as np
 import pandas as pd
-
 import pytest
 
 from fahp.experiments import benchmark

@@ -14,7 +14,7 @@ from fahp.planners.subgoal import (
     navigate,
     objectives,
     paper_runs,
-    subgoal,
+    search,
     trace,
 )
 from fahp.sim.io import world_from_dict
@@ -87,13 +87,13 @@ def test_objectives_hand_computed():
 
 
 def test_cycle_weights_equal_alternative_weights(factory):
-    from fahp.planners.subgoal import _cycle
     from fahp.sim.lrf import scan
 
     for rotation in ("turn", "printed"):
         p = Planner("ahp", "dist", rotation=rotation)
         pose = np.array([18.25, 36.5, -np.pi / 2])
-        _, alt, o, w = _cycle(p, pose, scan(factory, pose), np.asarray(factory.goal), 2.0, 2.0, 0.3, LRF(), None)
+        ev = evaluate(p, pose, scan(factory, pose), factory.goal, Robot(), 2.0, 2.0)
+        o, w = ev.objectives.T, ev.w_alter.T
         eps = fahp.model.cost_epsilon(0.3, 2.0)
         for j, benefit in enumerate((False, False, True)):
             np.testing.assert_allclose(w[j], fahp.alternative_weights(o[j], benefit, epsilon=eps[j]), rtol=1e-12)
@@ -165,8 +165,8 @@ def test_sensitivity_tables_structure():
     assert sensitivity.three_gap_free().sum() == 466
 
 
-def test_decision_equals_evaluate_and_pairwise(factory):
-    from fahp.planners.subgoal import decision
+def test_pairwise_matrices_and_the_deprecated_entries_choose_as_evaluate(factory):
+    from fahp.planners import subgoal as module
     from fahp.sim.lrf import scan
 
     for pose in ([18.25, 36.5, -np.pi / 2], [15.0, 60.0, -1.2], [13.0, 20.0, -2.0]):
@@ -174,11 +174,16 @@ def test_decision_equals_evaluate_and_pairwise(factory):
         for rotation in ("turn", "printed"):
             p = Planner("ahp", "dist", rotation=rotation)
             ev = evaluate(p, pose, ranges, factory.goal, Robot())
+            assert ev.choice_safety == ev.objectives[list(ev.alternatives).index(ev.choice), 2]
+            assert evaluate(p, pose, ranges, factory.goal, Robot(), pairwise=True).choice == ev.choice
             reach, free_at = p.radii(Robot())[0]
-            beam, safety = decision(p, np.asarray(pose), ranges, factory.goal, reach, free_at, 0.3, LRF())
-            assert beam == ev.choice and safety == ev.objectives[list(ev.alternatives).index(beam), 2]
-            assert decision(p, np.asarray(pose), ranges, factory.goal, reach, free_at, 0.3, LRF(),
-                            pairwise=True)[0] == ev.choice
+            with pytest.warns(DeprecationWarning, match=r"subgoal\.decision is deprecated; use evaluate"):
+                beam, safety = module.decision(p, np.asarray(pose), ranges, factory.goal, reach, free_at, 0.3, LRF())
+            assert (beam, safety) == (ev.choice, ev.choice_safety)
+    with pytest.warns(DeprecationWarning, match="Evaluation"):
+        assert module.Decision is fahp.planners.cycle.Evaluation
+    with pytest.raises(AttributeError, match="no attribute 'Nothing'"):
+        module.Nothing
 
 
 def test_bad_scan_raises():
@@ -322,28 +327,37 @@ def test_subgoal_evaluates_the_objectives_at_the_reduced_radius():
     lrf = LRF()
     ranges = scan(w, pose, lrf)
     feasible = lambda reach, free_at: feasible_beams(Oracle(w), w.robot, pose, ranges, free_at)
-    assert subgoal(Planner("fahp", "dist"), pose, ranges, w.goal, w.robot, feasible) is None
-    step = subgoal(p, pose, ranges, w.goal, w.robot, feasible)
-    assert step is not None and step.reach < 1.6
-    assert np.hypot(*(step.pose[:2] - pose[:2])) == pytest.approx(step.reach)
+    assert search(Planner("fahp", "dist"), pose, ranges, w.goal, w.robot, feasible).choice is None
+    step = search(p, pose, ranges, w.goal, w.robot, feasible)
+    assert step.choice is not None and step.reach < 1.6
+    assert np.hypot(*(step.subgoal[:2] - pose[:2])) == pytest.approx(step.reach)
     # The same choice as one decision cycle at that radius with the same feasibility mask.
     free = ranges >= step.free_at - 1e-9
     feas = feasible(step.reach, step.free_at)
     ev = evaluate(p, pose, ranges, w.goal, w.robot, step.reach, step.free_at, feasible=feas)
-    assert ev.choice == step.beam
-    assert step.safety == pytest.approx(safety_margin(free, lrf.resolution, step.reach, w.robot.radius)[step.beam])
-    check_path(w, np.array([pose[:2], step.pose[:2]]), w.robot.radius)
+    assert ev.choice == step.choice
+    sm = safety_margin(free, lrf.resolution, step.reach, w.robot.radius)
+    assert step.choice_safety == pytest.approx(sm[step.choice]) and step.safety[step.choice] == step.choice_safety
+    check_path(w, np.array([pose[:2], step.subgoal[:2]]), w.robot.radius)
+    from fahp.planners import subgoal as module
+    with pytest.warns(DeprecationWarning, match="search"):
+        old = module.subgoal(p, pose, ranges, w.goal, w.robot, feasible)
+    assert (old.beam, old.reach, old.safety) == (step.choice, step.reach, step.choice_safety)
+    np.testing.assert_array_equal(old.pose, step.subgoal)
 
 
-def test_trace_recomputes_every_decision_of_the_run(factory):
+def test_trace_keeps_every_decision_of_the_run_and_evaluate_recomputes_it(factory):
     p = Planner("fahp", "dist")
     r, decisions, evs = trace(factory, p, max_steps=20)
-    assert len(decisions) == len(evs) == r.decisions == 20
+    assert decisions is evs and len(evs) == r.decisions == 20
     np.testing.assert_array_equal(r.path, navigate(factory, p, max_steps=20).path)
-    for d, ev, sm in zip(decisions, evs, r.subgoal_safety):
+    for d, sm in zip(decisions, r.subgoal_safety):
         assert any(np.array_equal(d.pose, q) for q in r.path)
-        assert ev.safety[ev.choice] == pytest.approx(sm)
-        assert d.feasible[ev.choice]
+        assert d.safety[d.choice] == d.choice_safety == sm
+        assert d.feasible[d.choice] and d.refused[d.choice] == ""
+        again = evaluate(p, d.pose, d.ranges, d.target, factory.robot, d.reach, d.free_at, d.feasible)
+        assert again.choice == d.choice and np.array_equal(again.scores, d.scores)
+        np.testing.assert_array_equal(again.subgoal, d.subgoal)
     assert any(not d.feasible.all() for d in decisions)  # the scan's hits did block some moves
 
 
@@ -370,15 +384,13 @@ def test_bad_adaptive_settings_raise():
 
 
 def test_excess_o1_hand_computed():
-    from fahp.planners.subgoal import _cycle
-
-    lrf, pose, ranges = LRF(), np.zeros(3), np.full(LRF().beams, 2.0)
+    pose, ranges = np.zeros(3), np.full(LRF().beams, 2.0)
     p = Planner(o1="excess")
-    _, _, o, _ = _cycle(p, pose, ranges, np.array([20.0, 0.0]), 1.0, 1.0, 0.3, lrf, None)
+    o = evaluate(p, pose, ranges, np.array([20.0, 0.0]), Robot(), 1.0, 1.0).objectives.T
     # straight ahead leaves 19 m, the least any move of 1 m can; at +-90 deg sqrt(20^2 + 1) m
     np.testing.assert_allclose(o[0][[250, 500, 0]], [0.0, np.sqrt(401) - 19, np.sqrt(401) - 19], atol=1e-12)
     assert o[0].min() >= 0
-    _, _, o, _ = _cycle(p, pose, ranges, np.array([0.5, 0.0]), 1.0, 1.0, 0.3, lrf, None)
+    o = evaluate(p, pose, ranges, np.array([0.5, 0.0]), Robot(), 1.0, 1.0).objectives.T
     np.testing.assert_allclose(o[0][[250, 500]], [0.5, np.sqrt(1.25)])  # goal within reach: the distance itself
     with pytest.raises(ValueError, match="o1 must be one of"):
         Planner(o1="progress")
