@@ -27,8 +27,9 @@ import fahp
 from fahp import model, paths
 from fahp.experiments.factory import load_factory
 from fahp.planners import apf
+from fahp.planners.cycle import _evaluate
 from fahp.planners.memory import PointMap, hit_points
-from fahp.planners.subgoal import Planner, decision, feasible_beams, navigate
+from fahp.planners.subgoal import Planner, feasible_beams, navigate
 from fahp.sim.io import world_from_dict
 from fahp.sim.lrf import scan
 from fahp.sim.oracle import Oracle
@@ -88,15 +89,14 @@ def run(repeat: int = 200) -> list[dict]:
     # The headline: 501 candidates, all free (an open hall), AHP_dist (every weight non-zero), default O2.
     open_ranges = np.full(lrf.beams, r_s)
     ahp_dist = Planner("ahp", "dist")
-    t_dec = median_time(lambda: decision(ahp_dist, pose, open_ranges, world.goal, reach, free_at, radius, lrf),
+    t_dec = median_time(lambda: _evaluate(ahp_dist, pose, open_ranges, world.goal, radius, lrf, reach, free_at, None, None),
                         repeat, 50)
     rows.append({"quantity": "decision, O(gamma) weights", "value": t_dec * 1e6, "unit": "us", "n": lrf.beams,
                  "note": f"501 free candidates, AHP_dist, O2 {model.ROTATION}, O1 {model.O1}; {LRF_PERIOD / t_dec:.0f}x below a 25 ms LRF period"})
-    t_pair = median_time(lambda: decision(ahp_dist, pose, open_ranges, world.goal, reach, free_at, radius, lrf,
-                                          pairwise=True), max(5, repeat // 10), 3, warmup=2)
+    t_pair = median_time(lambda: _evaluate(ahp_dist, pose, open_ranges, world.goal, radius, lrf, reach, free_at, None, None, pairwise=True), max(5, repeat // 10), 3, warmup=2)
     rows.append({"quantity": "decision, explicit pairwise matrices", "value": t_pair * 1e6, "unit": "us", "n": lrf.beams,
                  "note": f"three 501x501 matrices (Eqs. 6-8); {t_pair / t_dec:.0f}x slower than O(gamma)"})
-    t_fac = median_time(lambda: decision(planner, pose, ranges, world.goal, reach, free_at, radius, lrf), repeat, 50)
+    t_fac = median_time(lambda: _evaluate(planner, pose, ranges, world.goal, radius, lrf, reach, free_at, None, None), repeat, 50)
     rows.append({"quantity": "decision, factory scan, FAHP_dist", "value": t_fac * 1e6, "unit": "us", "n": gamma,
                  "note": f"{gamma} alternatives in the safety zones of notebook 03's scan, the model's FAHP_dist as in the factory runs"})
     # The sensed feasibility test, against a memory holding the hits of a whole factory run (the worst case).
@@ -119,7 +119,7 @@ def run(repeat: int = 200) -> list[dict]:
         r = scan(world, pose, lrf)
         h = hit_points(pose, r, lrf)
         feasible = ~memory.capsules_blocked(pose, lrf, reach, r0, kappa, h)
-        return decision(planner, pose, r, world.goal, reach, free_at, radius, lrf, feasible)
+        return _evaluate(planner, pose, r, world.goal, radius, lrf, reach, free_at, feasible, None)
 
     t_cycle = median_time(cycle, repeat, 20)
     rows.append({"quantity": "FAHP cycle (scan + feasibility + decision)", "value": t_cycle * 1e6, "unit": "us",
@@ -202,7 +202,7 @@ def _map_rows(repeat: int, factory_cycle: float) -> list[dict]:
         r = scan(world, pose, lrf)
         h = hit_points(pose, r, lrf)
         feasible = ~memory.capsules_blocked(pose, lrf, reach, r0, kappa, h)
-        return decision(planner, pose, r, world.goal, reach, free_at, robot.radius, lrf, feasible)
+        return _evaluate(planner, pose, r, world.goal, robot.radius, lrf, reach, free_at, feasible, None)
 
     t_cycle = median_time(cycle, repeat, 20)
     load_note = (f"a 200 m office floor at 0.05 m: {len(world.obstacles)} rectangles, {world.edge_count} segments "
@@ -213,6 +213,55 @@ def _map_rows(repeat: int, factory_cycle: float) -> list[dict]:
              "n": grid.size, "note": load_note, "limit": "<= 2 s", "within": str(t_load <= 2.0)},
             {"quantity": "FAHP cycle on the 4000 x 4000 map", "value": t_cycle * 1e6, "unit": "us", "n": lrf.beams,
              "note": cycle_note, "limit": "<= 2x the factory's", "within": str(t_cycle <= 2 * factory_cycle)}]
+
+
+#: The scanners the navigator's decision is timed for: (beams, field of view [deg], period [s], what it is).
+SCANNERS = ((181, 180.0, 0.1, "a 1 deg scanner at 10 Hz"),
+            (501, 180.0, LRF_PERIOD, "the paper's LRF (0.36 deg)"),
+            (811, 270.0, 1 / 15, "a SICK TiM5xx (0.33 deg over 270 deg, 15 Hz)"),
+            (1081, 270.0, 1 / 25, "a SICK LMS1xx (0.25 deg over 270 deg, 25 Hz)"))
+
+NAVIGATOR = "navigator decision per scan"
+
+
+def _navigator_rows(repeat: int) -> list[dict]:
+    """:meth:`fahp.planners.navigator.Navigator.decide` on one LaserScan-shaped scan of each of
+    :data:`SCANNERS` (25 m range, read at r_s), FAHP_safe at notebook 03's factory pose with a memory of the
+    scans of 30 m of the run before it: the REP 117 reading, the hit points, the memory and the sub-goal
+    search. Each call is a whole decision (the turn it asks for is not made, so no call is the check
+    after a turn)."""
+    from types import SimpleNamespace
+
+    from fahp.planners.navigator import Navigator
+    from fahp.sim.robot import LRF
+
+    world = load_factory()
+    pose = np.array([18.25, 36.5, -np.pi / 2])
+    rows = []
+    for beams, fov_deg, period, what in SCANNERS:
+        fov = np.radians(fov_deg)
+        lrf = LRF(beams, fov, range=25.0)
+
+        def message(q):
+            r = scan(world, q, lrf).astype(np.float32)
+            return SimpleNamespace(angle_min=float(np.float32(-fov / 2)), angle_increment=float(np.float32(fov / (beams - 1))),
+                                   range_min=0.05, range_max=25.0, ranges=np.where(r >= 25.0, np.inf, r))
+
+        nav = Navigator("fahp_safe")
+        for y in np.arange(pose[1] + 30.0, pose[1], -1.0):  # the memory of the way there
+            q = np.array([pose[0], y, pose[2]])
+            nav.decide(message(q), q, world.goal)
+        msg = message(pose)
+
+        def decide():
+            nav._run.pending = None  # every call a whole decision
+            return nav.decide(msg, pose, world.goal)
+
+        t = median_time(decide, max(20, repeat // 4), 10)
+        rows.append({"quantity": f"{NAVIGATOR}, {beams} beams over {fov_deg:g} deg", "value": t * 1e6, "unit": "us",
+                     "n": beams, "note": f"{what}: {period * 1e3:.1f} ms period, {period / t:.0f}x the decision; "
+                                         f"FAHP_safe, a memory of {len(nav._run.memory.points)} points"})
+    return rows
 
 
 def machine() -> list[dict]:
@@ -235,10 +284,21 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=200, help="repetitions per figure (default 200)")
     ap.add_argument("--out", default=str(paths.RESULTS / "speed.csv"))
+    ap.add_argument("--only", choices=("navigator",), default=None,
+                    help="re-time only the navigator's rows, keeping the CSV's others as they were measured")
     args = ap.parse_args(argv)
-    rows = run(args.repeat)
-    cycle = next(r["value"] for r in rows if r["quantity"] == "FAHP cycle (scan + feasibility + decision)") * 1e-6
-    rows += _map_rows(args.repeat, cycle) + machine()
+    if args.only == "navigator":
+        with open(args.out, newline="") as f:
+            kept = [r for r in csv.DictReader(f) if not r["quantity"].startswith(NAVIGATOR)]
+        at = next(i for i, r in enumerate(kept) if r["quantity"].startswith("machine:"))
+        new = _navigator_rows(args.repeat)
+        for r in new:
+            r["limit"] = r["within"] = ""
+        rows = kept[:at] + new + kept[at:]
+    else:
+        rows = run(args.repeat)
+        cycle = next(r["value"] for r in rows if r["quantity"] == "FAHP cycle (scan + feasibility + decision)") * 1e-6
+        rows += _map_rows(args.repeat, cycle) + _navigator_rows(args.repeat) + machine()
     with open(args.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["quantity", "value", "unit", "n", "note", "limit", "within"])
         w.writeheader()

@@ -1,4 +1,4 @@
-"""Command line: ``python -m fahp {reproduce,weights,navigate,benchmark}``.
+"""Command line: ``python -m fahp {reproduce,weights,navigate,replay,benchmark}``.
 
 Every user error (a malformed matrix, a bad world file) ends with one line
 on stderr naming the problem and exit status 2 — never a traceback.
@@ -243,7 +243,14 @@ def _cmd_navigate(args) -> int:
     else:
         world = load_world(args.world)
     planner = registry.build(args.planner, **options)
-    result = run(world, planner, noise=noise, noise_seed=args.noise_seed, progress=_progress_line())
+    if args.bag:
+        _check_bag_out(args.bag)
+        from . import bags
+
+        result, cycles = bags.record(world, planner, noise=noise, noise_seed=args.noise_seed)
+        bags.write_bag(args.bag, world, result, cycles, storage=args.bag_storage)
+    else:
+        result = run(world, planner, noise=noise, noise_seed=args.noise_seed, progress=_progress_line())
     meta = {**_settings(args.planner, planner, options), "executor": args.executor, "noise": args.noise,
             "noise_seed": args.noise_seed}
     if args.executor == "unicycle" and args.planner != "unicycle":
@@ -260,6 +267,66 @@ def _cmd_navigate(args) -> int:
             f.write(metrics.dumps_result(out))
     if args.plot:
         _plot_run(world, result, args.plot)
+    return 0
+
+
+def _check_bag_out(path: str) -> None:
+    """Refuse a --bag directory that cannot be written, before any work is done."""
+    if not path.strip():
+        raise CliError("--bag is empty; give the bag directory to write")
+    if os.path.exists(path):
+        raise CliError(f"--bag {path} exists; a bag is written as a new directory")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        raise CliError(f"--bag {path}: the folder {folder} does not exist or is not writable")
+    _rosbags()
+
+
+def _rosbags() -> None:
+    try:
+        import rosbags  # noqa: F401
+    except ImportError:
+        raise CliError("bags need the rosbags package (pip install -r environment.txt)") from None
+
+
+def _cmd_replay(args) -> int:
+    from . import bags
+
+    _rosbags()
+    for out, suffixes in ((args.out, (".csv",)), (args.plot, (".png", ".pdf", ".svg"))):
+        _check_out(out)
+        if out and os.path.splitext(out)[1].lower() not in suffixes:
+            raise CliError(f"{out!r} must end in {' or '.join(suffixes)}")
+    if args.radius is not None and not (math.isfinite(args.radius) and args.radius > 0):
+        raise CliError(f"--radius must be a finite number > 0, got {args.radius:g}")
+    planner = registry.build(args.planner, **_planner_options(args))
+    from .planners.subgoal import Planner
+
+    if not isinstance(planner, Planner):
+        raise CliError(f"--planner {args.planner} is not a sub-goal planner; replay runs ahp, fahp, buckley or fahp_safe")
+    rp = bags.replay(args.bag, planner, goal=args.goal, radius=0.3 if args.radius is None else args.radius,
+                     mount=args.mount, scan_topic=args.scan_topic, odom_topic=args.odom_topic)
+    rows = rp.rows
+    decided = int((rows.beam >= 0).sum())
+    last = rows.iloc[-1]
+    print(f"{planner.name} on {args.bag}: {len(rows)} scans, {decided} sub-goal decisions; "
+          f"the last: {last.command}{' (' + last.status + ')' if last.status else ''}")
+    print(f"  sensor: {rp.navigator.sensor.beams} beams over {math.degrees(rp.navigator.sensor.fov):.1f} deg, "
+          f"candidates at r_s = {rp.navigator.planner.r_s:g} m")
+    if args.out:
+        rows.to_csv(args.out, index=False, float_format="%.9g")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from .present import plots
+
+        plots.set_style()
+        fig = plots.replay_figure(rp)
+        fig.savefig(args.plot, dpi=150)
+        plt.close(fig)
     return 0
 
 
@@ -384,10 +451,31 @@ def build_parser() -> argparse.ArgumentParser:
                    help="what the robot's LRF, pose estimate and wheels get wrong: none (default), typical, "
                         "harsh, or K=V pairs, optionally after a level (e.g. 'typical,dropout=0.05'; docs/noise.md)")
     n.add_argument("--noise-seed", type=int, default=0, help="seed of the run's noise, >= 0 (default 0)")
+    n.add_argument("--bag", metavar="DIR", help="also write the run as a ROS 2 bag, a new rosbag2 directory "
+                                                "(/scan, /odom, /tf, /map, ...; docs/robot.md)")
+    n.add_argument("--bag-storage", choices=("mcap", "sqlite3"), default="mcap",
+                   help="the bag's storage (default mcap)")
     n.add_argument("--out", help="write the result as JSON here")
     n.add_argument("--plot", help="draw the run on its world into this image (PNG, PDF, SVG: by the suffix)")
     _add_planner_flags(n)
     n.set_defaults(func=_cmd_navigate)
+
+    e = sub.add_parser("replay", help="the decisions a sub-goal planner would have made on a ROS bag's recorded "
+                                      "scans (/scan and /odom; docs/robot.md)")
+    e.add_argument("bag", help="a ROS 2 bag directory (MCAP or sqlite3) or a ROS 1 .bag file")
+    e.add_argument("--planner", choices=("ahp", "fahp", "buckley", "fahp_safe"), default="fahp_safe",
+                   help="the sub-goal planner (default fahp_safe)")
+    _add_planner_flags(e)
+    e.add_argument("--goal", type=float, nargs=2, metavar=("X", "Y"), default=None,
+                   help="goal in the odometry frame [m] (default the bag's last /goal_pose)")
+    e.add_argument("--radius", type=float, default=None, help="the robot's radius [m] (default 0.3)")
+    e.add_argument("--mount", type=float, nargs=3, metavar=("X", "Y", "YAW"), default=None,
+                   help="the laser in base_link [m, m, rad] (default /tf_static, else the centre)")
+    e.add_argument("--scan-topic", default="/scan", help="LaserScan topic (default /scan)")
+    e.add_argument("--odom-topic", default="/odom", help="Odometry topic (default /odom)")
+    e.add_argument("--out", help="write one row per scan as CSV here")
+    e.add_argument("--plot", help="draw the replay (the scans' poses, one decision) into this image")
+    e.set_defaults(func=_cmd_replay)
 
     b = sub.add_parser("benchmark", help="every planner on generated worlds (notebook 08's table: --worlds 200 "
                                          "--out data/results/benchmark.csv, 240 worlds)")

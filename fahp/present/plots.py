@@ -787,3 +787,52 @@ def robustness_figure(summary, runs, level: str = "typical", radius: float = 0.3
                textcoords="offset points", fontsize=6)
     b.set_title(f"(b) closest approach, {level} noise")
     return fig
+
+
+def replay_figure(replay, k: int | None = None, on=None):
+    """A replayed bag (:func:`fahp.bags.replay`): (a) the poses of its scans, the sub-goals chosen and the
+    goal; (b) one decision: the scan's rays, the candidates coloured by score and the chosen sub-goal.
+
+    ``k`` is the scan shown in (b); default the first whose decision refused some candidate (else the
+    first decision). ``on``, a World, is drawn under (a) if given.
+    """
+    import matplotlib.pyplot as plt
+
+    decided = [i for i, ev in enumerate(replay.evaluations) if ev is not None and ev.choice is not None]
+    if not decided:
+        raise ValueError("the replay made no sub-goal decision to show")
+    if k is None:
+        k = next((i for i in decided if len(replay.evaluations[i].alternatives) < replay.evaluations[i].lrf.beams),
+                 decided[0])
+    ev = replay.evaluations[k]
+    if ev is None or ev.choice is None:
+        raise ValueError(f"scan {k} made no sub-goal decision")
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(FULL, 0.5 * FULL), layout="constrained")
+    if on is not None:
+        world(ax0, on, route=False, labels=False)
+    p = replay.poses
+    ax0.plot(p[:, 0], p[:, 1], color="0.3", lw=0.9, label="poses of the scans (odometry)")
+    goals = np.array([e.subgoal[:2] for e in replay.evaluations if e is not None and e.choice is not None])
+    ax0.plot(goals[:, 0], goals[:, 1], ".", color="C3", ms=3, label="chosen sub-goals")
+    ax0.plot(*replay.goal, "*", ms=10, mfc="gold", mec="k", mew=0.5, label="goal")
+    ax0.plot(*p[k, :2], "o", ms=6, mfc="none", mec="C0", mew=1.2, label=f"scan {k} (b)")
+    ax0.set(xlabel="x [m]", ylabel="y [m]", title="(a) the bag's scans replayed")
+    ax0.set_aspect("equal", adjustable="datalim")
+    ax0.legend(loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=2, fontsize=7, frameon=False)
+    scan(ax1, ev.pose, ev.angles, ev.ranges, ev.free)
+    robot(ax1, ev.pose, ev.radius)
+    score = np.full(ev.lrf.beams, np.nan)
+    score[ev.alternatives] = ev.scores
+    refused = ev.alternatives.size < ev.lrf.beams
+    if refused:
+        ax1.scatter(*ev.points[ev.refused != ""].T, s=3, color="0.6", zorder=4, edgecolors="none",
+                    label="refused candidates")
+    sc = ax1.scatter(*ev.points[ev.alternatives].T, c=ev.scores, cmap="viridis", s=5, zorder=5, edgecolors="none")
+    ax1.plot(*ev.points[ev.choice], "*", ms=11, mfc="C3", mec="k", mew=0.5, zorder=7, label="chosen sub-goal")
+    bar = fig.colorbar(sc, ax=ax1, location="bottom", shrink=0.7, aspect=30)
+    bar.set_label(f"score of the alternative (Eq. 10), {ev.scores.min():.4f} to {ev.scores.max():.4f}")
+    ax1.set(xlabel="x [m]", ylabel="y [m]",
+            title=f"(b) scan {k}: {len(ev.alternatives)} of {ev.lrf.beams} candidates, beam {ev.choice}")
+    ax1.set_aspect("equal", adjustable="datalim")
+    ax1.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
+    return fig
