@@ -22,7 +22,7 @@ from .planners.navigator import Navigator, Scan, pose_from_msg, quaternion_from_
 from .sim.loop import Move, duration, run
 
 __all__ = ["STORAGES", "TOPICS", "FRAMES", "EPOCH", "MAX_MESSAGES", "Cycle", "record", "write_bag", "read_bag",
-           "Replay", "replay", "BagError"]
+           "Replay", "replay", "BagError", "frame_of"]
 
 #: The rosbag2 storage plugins a bag can be written with.
 STORAGES = ("mcap", "sqlite3")
@@ -260,6 +260,14 @@ def write_bag(path, world, result, cycles, *, storage: str = "mcap") -> Path:
                 put("/plan", c.t, m.Path(header=m.header(c.t, "map"),
                                          poses=[m.stamped(c.t, "map", (x, y, 0.0)) for x, y in route]))
     return path
+
+
+def frame_of(msg) -> str:
+    """The frame a message is stamped in: its header's, or for a ``tf2_msgs/TFMessage`` its transforms'
+    ``parent -> child`` pairs."""
+    if hasattr(msg, "transforms"):
+        return ", ".join(f"{t.header.frame_id} -> {t.child_frame_id}" for t in msg.transforms)
+    return msg.header.frame_id
 
 
 def _reader(path):

@@ -217,8 +217,9 @@ STEEP_TURN_DEG = 30.0
 #: declares its own ``r_s``: the decision stays the paper's on any scanner.
 R_S = 2.0
 
-#: [rad] a sub-goal planner already faces a move whose heading is this close to its own and drives without
-#: turning first. The simulated LRF puts its middle beam exactly on the heading; a LaserScan's angles are
-#: float32 (about 1e-7 rad off float64's), and a turn of that size is no turn: a microradian, 2 micrometres
-#: of arc at r_s, far below any odometry's resolution.
+#: [rad] a navigator's sub-goal planner already faces a move whose heading is this close to its own and
+#: drives without turning first (:class:`fahp.planners.navigator.Navigator`). A LaserScan's angles are float32,
+#: about 1e-7 rad off float64's, so its middle beam is not exactly on the heading as the simulated LRF's is;
+#: a turn that small is no turn (2 micrometres of arc at r_s). The simulator compares headings exactly, as
+#: before: a tolerance there would drop the turns of a few ulps its runs make before a final approach.
 FACING_TOLERANCE = 1e-6

@@ -358,6 +358,7 @@ class Navigator:
             x, y = laser[:2]
             bounds = self.bounds or (x - EXTENT, y - EXTENT, x + EXTENT, y + EXTENT)
             self._run = self.planner.start(Task(laser.copy(), goal.copy(), self.robot, bounds))
+            self._run.facing = model.FACING_TOLERANCE  # float32 beam angles: a turn of 1e-7 rad is none
         run = self._run
         run.goal = goal
         if math.hypot(goal[0] - pose[0], goal[1] - pose[1]) <= self.planner.goal_tolerance:

@@ -407,6 +407,7 @@ class _Run:
         self.pending: tuple | None = None  # (pose, safety) of the move the robot turned to face
         self.turns, self.backed = 0, False  # the recovery so far since the last move ahead
         self.episodes = 0  # recoveries started in the run
+        self.facing = 0.0  # [rad] a smaller turn is none (0: headings compared exactly; a navigator's is model's)
 
     def decide(self, percept) -> Move | Stop:
         pose, ranges, valid = percept.pose, percept.ranges, getattr(percept, "valid", None)
@@ -443,7 +444,8 @@ class _Run:
             if self.record is not None:
                 self.record.append(replace(ev, pose=pose.copy(), ranges=ranges.copy(),
                                            target=np.asarray(target, dtype=float).copy()))
-        if self.sensed and abs(wrap_angle(nxt[2] - pose[2])) > model.FACING_TOLERANCE:
+        exact = self.facing == 0.0  # the simulator's LRF has a beam exactly on the heading
+        if self.sensed and (nxt[2] != pose[2] if exact else abs(wrap_angle(nxt[2] - pose[2])) > self.facing):
             self.pending = (nxt, safety)
             return Move(np.array([[pose[0], pose[1], nxt[2]]]))  # turn in place; the disc sweeps nothing new
         return self._move(nxt, safety)

@@ -807,7 +807,8 @@ def replay_figure(replay, k: int | None = None, on=None):
     ev = replay.evaluations[k]
     if ev is None or ev.choice is None:
         raise ValueError(f"scan {k} made no sub-goal decision")
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(FULL, 0.5 * FULL), layout="constrained")
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(FULL, 0.55 * FULL), layout="constrained",
+                                   gridspec_kw={"width_ratios": (1.0, 1.5)})
     if on is not None:
         world(ax0, on, route=False, labels=False)
     p = replay.poses
@@ -817,7 +818,7 @@ def replay_figure(replay, k: int | None = None, on=None):
     ax0.plot(*replay.goal, "*", ms=10, mfc="gold", mec="k", mew=0.5, label="goal")
     ax0.plot(*p[k, :2], "o", ms=6, mfc="none", mec="C0", mew=1.2, label=f"scan {k} (b)")
     ax0.set(xlabel="x [m]", ylabel="y [m]", title="(a) the bag's scans replayed")
-    ax0.set_aspect("equal", adjustable="datalim")
+    ax0.set_aspect("equal", adjustable="box" if on is not None else "datalim")
     ax0.legend(loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=2, fontsize=7, frameon=False)
     scan(ax1, ev.pose, ev.angles, ev.ranges, ev.free)
     robot(ax1, ev.pose, ev.radius)
@@ -830,7 +831,9 @@ def replay_figure(replay, k: int | None = None, on=None):
     sc = ax1.scatter(*ev.points[ev.alternatives].T, c=ev.scores, cmap="viridis", s=5, zorder=5, edgecolors="none")
     ax1.plot(*ev.points[ev.choice], "*", ms=11, mfc="C3", mec="k", mew=0.5, zorder=7, label="chosen sub-goal")
     bar = fig.colorbar(sc, ax=ax1, location="bottom", shrink=0.7, aspect=30)
-    bar.set_label(f"score of the alternative (Eq. 10), {ev.scores.min():.4f} to {ev.scores.max():.4f}")
+    bar.ax.xaxis.set_major_locator(mpl.ticker.MaxNLocator(4))
+    bar.ax.xaxis.set_major_formatter(mpl.ticker.FormatStrFormatter("%.4f"))
+    bar.set_label("score of the alternative (Eq. 10); the colours span the scores of this scan")
     ax1.set(xlabel="x [m]", ylabel="y [m]",
             title=f"(b) scan {k}: {len(ev.alternatives)} of {ev.lrf.beams} candidates, beam {ev.choice}")
     ax1.set_aspect("equal", adjustable="datalim")
