@@ -186,3 +186,26 @@ def test_the_navigator_decides_as_the_simulated_planner(level):
             np.testing.assert_array_equal(mine.feasible, theirs.feasible)
         if c.action.__class__.__name__ == "Move":
             np.testing.assert_array_equal(cmd.pose, c.action.poses[-1])
+
+
+@pytest.mark.parametrize("method, preference", [("ahp", "dist"), ("ahp", "safety"), ("fahp", "dist"),
+                                                ("fahp", "safety")])
+def test_the_paper_factory_runs_are_the_committed_ones_and_the_navigator_decides_them(method, preference):
+    """The factory runs of Figs. 10 and 12 as committed (data/results/navigation_*.json), and a navigator fed
+    their percepts commands every one of their moves."""
+    import json
+
+    from fahp import paths
+
+    world = load_factory()
+    planner = Planner(method, preference)
+    result, cycles = record(world, planner)
+    committed = json.loads((paths.RESULTS / f"navigation_{method}_{preference}.json").read_text())
+    assert result.status == committed["status"] and result.decisions == committed["decisions"]
+    np.testing.assert_allclose(result.path, np.array(committed["path"]), atol=1e-8)
+    nav = Navigator(planner, sensor=world.robot.sensor, bounds=world.bounds)
+    for c in cycles:
+        lrf = world.robot.sensor
+        cmd = nav.decide(Scan(float(lrf.relative_angles[0]), lrf.resolution, 0.0, lrf.range, c.ranges),
+                         c.estimate, world.goal)
+        np.testing.assert_array_equal(cmd.pose, c.action.poses[-1])
