@@ -28,6 +28,7 @@ from .judge import CollisionError, PathGuard, first_contact
 from .lrf import scan
 from .noise import Channel, Noise, parse_noise
 from .oracle import Oracle
+from .people import first_person_contact, robot_track
 from .result import NavigationResult
 from .robot import Robot
 from .shapes import World
@@ -232,7 +233,8 @@ def arrival_tolerance(planner) -> float:
 
 
 def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int | None = None,
-        noise: Noise | str | None = None, noise_seed: int = 0, progress=None) -> NavigationResult:
+        noise: Noise | str | None = None, noise_seed: int = 0, progress=None, people=None,
+        time_limit: float | None = None) -> NavigationResult:
     """Run ``planner`` in ``world``: sense, decide, move, judge, until the run ends.
 
     Parameters
@@ -253,6 +255,13 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         Seed of the run's noise (>= 0); the same seed gives the same run.
     progress : callable, optional
         Called as ``progress(cycles used, budget)`` after every cycle (the command line's progress line).
+    people : Crowd, optional
+        People who walk (:class:`fahp.sim.people.Crowd`, advanced in place): each scan sees them where they
+        are at its time, each move is timed (:func:`duration`) and judged against them in time, and a run
+        that touches one ends ``"collision"`` with a contact of kind ``"walker"``. None (default): a world
+        that stands still, as before.
+    time_limit : float, optional
+        [s] a run among people still going at this time ends ``"timeout"``.
 
     Returns
     -------
@@ -277,6 +286,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
     emergency, recoveries, used, contact = 0, 0, 0, None
     status = "max_steps"
     seen, elapsed = pose, 0.0  # the pose the planner is told, and the time since it was last told one
+    clock, clocks = 0.0, [0.0]  # [s] the run's time and each pose's, among people
     while True:
         seen = pose if channel is None else channel.estimate(pose, elapsed)
         if _arrived(target, seen, planner.goal_tolerance):  # the planner's estimate says it has arrived
@@ -284,10 +294,14 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
             break
         if used >= budget:
             break
+        if people is not None and time_limit is not None and clock >= time_limit:
+            status = "timeout"
+            break
         ranges = None
         if planner.senses:
-            missing = channel.missing(len(world.obstacles)) if channel is not None else None
-            ranges = scan(world, pose, robot.sensor, missing=missing)
+            seen_world = world if people is None else world.plus(people.circles(clock))
+            missing = channel.missing(len(seen_world.obstacles)) if channel is not None else None
+            ranges = scan(seen_world, pose, robot.sensor, missing=missing)
         if channel is not None:
             ranges = None if ranges is None else channel.ranges(ranges, robot.sensor.range)
         tic, tic_cpu = time.perf_counter(), time.process_time()
@@ -303,13 +317,27 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
             action = action._replace(poses=poses, sweep=moved)
             elapsed = duration(planner, robot, pose, action)
         sweep = np.vstack([pose[None, :2], action.poses[:, :2]]) if action.sweep is None else action.sweep
+        walker = None
+        if people is not None:  # the move in time, against the people walking meanwhile
+            times, xy = _timed(planner, robot, clock, pose, action)
+            people.advance(times[-1], robot=lambda t: _at(times, xy, t))
+            walker = first_person_contact(people, times, xy, robot.radius)
         try:
             guard.check(sweep)
+            if walker is not None:
+                raise CollisionError("a walker")
         except CollisionError:
             contact = first_contact(world, sweep, robot.radius, step=used + 1)
+            if walker is not None:  # a person touched first, or only a person
+                static_t = None if contact is None else _contact_time(times, contact, len(sweep))
+                if static_t is None or walker.time < static_t:
+                    contact = _walker_contact(times, walker, used + 1, len(sweep))
             if contact is None:  # the guard and the exact query disagree: a bug, not an outcome
                 raise
             kept = _until(action, contact)
+            if people is not None:
+                hit = walker.time if contact.kind == "walker" else _contact_time(times, contact, len(sweep))
+                clocks.extend(times[1:len(kept)].tolist() + [hit])
             path.extend(kept)
             if action.v is not None:
                 v.extend(np.asarray(action.v)[np.minimum(np.arange(len(kept)), len(action.v) - 1)])
@@ -317,6 +345,9 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
             status = "collision"
             break
         path.extend(action.poses)
+        if people is not None:
+            clocks.extend(times[1:].tolist())
+            clock = float(times[-1])
         if action.v is not None:
             v.extend(action.v)
             omega.extend(action.omega)
@@ -343,7 +374,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         v=np.array(v) if timed else None, omega=np.array(omega) if timed else None,
         cycle_time=np.array(wall), cycle_cpu=np.array(cpu), emergency=emergency, contact=contact, steps=used,
         recoveries=recoveries,
-        arrival_error=error)
+        arrival_error=error, clock=None if people is None else np.array(clocks[:len(path)]))
 
 
 def duration(planner, robot: Robot, pose: np.ndarray, action: Move) -> float:
@@ -354,6 +385,53 @@ def duration(planner, robot: Robot, pose: np.ndarray, action: Move) -> float:
     p = np.vstack([pose, action.poses])
     turn = np.abs((np.diff(p[:, 2]) + np.pi) % (2 * np.pi) - np.pi).sum()
     return float(np.hypot(*np.diff(p[:, :2], axis=0).T).sum() / robot.limits.v_max + turn / robot.limits.omega_max)
+
+
+def _timed(planner, robot: Robot, t0: float, pose: np.ndarray, action: Move) -> tuple[np.ndarray, np.ndarray]:
+    """The move as breakpoints in time: each recorded pose, reached after :func:`duration` of the step to
+    it (a timed planner's poses a cycle apart; a turn in place keeps the centre still while it lasts)."""
+    p = np.vstack([pose[None], action.poses])
+    if planner.dt is not None:
+        steps = np.full(len(action.poses), planner.dt * action.steps / len(action.poses))
+    else:
+        turn = np.abs((np.diff(p[:, 2]) + np.pi) % (2 * np.pi) - np.pi)
+        steps = np.hypot(*np.diff(p[:, :2], axis=0).T) / robot.limits.v_max + turn / robot.limits.omega_max
+    return robot_track(t0, pose, action.poses, steps)
+
+
+def _at(times, xy, t):
+    """The robot's centre and velocity at time ``t`` along its timed move."""
+    k = min(max(int(np.searchsorted(times, t, side="right")) - 1, 0), len(times) - 2)
+    span = times[k + 1] - times[k]
+    vel = (xy[k + 1] - xy[k]) / span if span > 0 else np.zeros(2)
+    s = 0.0 if span <= 0 else min(max((t - times[k]) / span, 0.0), 1.0)
+    return xy[k] + s * (xy[k + 1] - xy[k]), vel
+
+
+def _contact_time(times, contact, sweep_points: int) -> float:
+    """[s] when a contact happened along the timed move: at its segment and fraction of the poses, or, on a
+    move with its own sweep (the DWA's arcs), in proportion along the sweep's vertices."""
+    if sweep_points != len(times):
+        return float(times[0] + (contact.segment + contact.fraction) / max(sweep_points - 1, 1) * (times[-1] - times[0]))
+    i = min(contact.segment, len(times) - 2)
+    return float(times[i] + contact.fraction * (times[i + 1] - times[i]))
+
+
+def _walker_contact(times, walker, step: int, sweep_points: int):
+    """A person contact as the judge's :class:`fahp.sim.judge.Contact` (kind ``"walker"``), its segment
+    and fraction on the move's sweep."""
+    from .judge import Contact
+
+    if sweep_points != len(times):
+        u = (walker.time - times[0]) / max(times[-1] - times[0], 1e-300) * max(sweep_points - 1, 1)
+        i = min(int(u), sweep_points - 2)
+        frac = u - i
+    else:
+        i = min(max(int(np.searchsorted(times, walker.time, side="right")) - 1, 0), len(times) - 2)
+        span = times[i + 1] - times[i]
+        frac = 0.0 if span <= 0 else (walker.time - times[i]) / span
+    return Contact(step, i, float(min(max(frac, 0.0), 1.0)), walker.point, walker.person, "walker",
+                   f"walker {walker.person}")
 
 
 def _until(action: Move, contact) -> np.ndarray:

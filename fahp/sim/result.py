@@ -60,6 +60,9 @@ class NavigationResult:
     arrival_error : float or None
         [m] the true distance to the goal when the planner declared arrival (``"reached"`` or
         ``"missed"``); None otherwise.
+    clock : ndarray (N,) or None
+        [s] when the robot was at each pose of ``path``, for a run among people (:mod:`fahp.sim.people`);
+        None otherwise.
     """
 
     status: str
@@ -77,6 +80,7 @@ class NavigationResult:
     steps: int = 0
     recoveries: int = 0
     arrival_error: float | None = None
+    clock: np.ndarray | None = None
 
     @property
     def decisions(self) -> int:

@@ -16,7 +16,7 @@ is what makes a robot standing exactly on an edge scan correctly.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from typing import Any, ClassVar, Union
 
@@ -338,6 +338,18 @@ class World:
         object.__setattr__(self, "route", route)
         self._check_placement("start", self.start[:2])
         self._check_placement("goal", self.goal)
+
+    def plus(self, obstacles) -> World:
+        """This world with ``obstacles`` added after its own (the people at a scan's time,
+        :meth:`fahp.sim.people.Crowd.circles`), its start and goal not checked again: a person may stand
+        on the start by then."""
+        out = object.__new__(World)
+        for f in fields(World):
+            object.__setattr__(out, f.name, getattr(self, f.name))
+        object.__setattr__(out, "obstacles", self.obstacles + tuple(obstacles))
+        if len(out.obstacles) > MAX_OBSTACLES:
+            raise ValueError(f"a world must have at most {MAX_OBSTACLES} obstacles, got {len(out.obstacles)}")
+        return out
 
     def _check_placement(self, what: str, xy: tuple[float, float]) -> None:
         """Raise ``ValueError`` unless ``xy`` is free with at least ``robot.radius`` clearance."""

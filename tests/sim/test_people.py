@@ -1,0 +1,150 @@
+"""People who walk: the judge in time (hand-computed crossings, a grazing miss, a person walking into a
+stationary robot), the crowd's models, the loop among people, CrowdNav's circle crossing."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fahp.experiments.crowds import CROWDNAV, circle_crossing, crowd_metrics
+from fahp.planners import registry
+from fahp.sim.io import world_from_dict
+from fahp.sim.loop import run
+from fahp.sim.people import Crowd, Walker, first_person_contact
+
+
+def walking(start, goal, speed=1.0, radius=0.3, until=20.0):
+    crowd = Crowd([Walker(start, (goal,), speed=speed, radius=radius)], model="linear")
+    crowd.advance(until)
+    return crowd
+
+
+def test_a_person_walking_into_a_stationary_robot():
+    # from (5, 0) towards the robot at the origin at 1 m/s: the bodies (0.3 m each) touch at x = 0.6, t = 4.4 s
+    pc = first_person_contact(walking((5.0, 0.0), (-5.0, 0.0)), [0.0, 10.0], np.zeros((2, 2)), 0.3)
+    assert pc.time == pytest.approx(4.4, abs=1e-8) and pc.person == 0
+    assert pc.point == (0.0, 0.0) and pc.where[0] == pytest.approx(0.6, abs=1e-8)
+
+
+def test_a_hand_computed_crossing():
+    # robot (-2, 0) -> (2, 0) in 8 s, person (0, -3) -> (0, 3) at 0.75 m/s: |d(t)| = 0.6 where
+    # 0.8125 t^2 - 6.5 t + 12.64 = 0
+    pc = first_person_contact(walking((0.0, -3.0), (0.0, 3.0), speed=0.75), [0.0, 8.0],
+                              np.array([[-2.0, 0.0], [2.0, 0.0]]), 0.3)
+    t = (6.5 - math.sqrt(6.5 ** 2 - 4 * 0.8125 * 12.64)) / (2 * 0.8125)
+    assert pc.time == pytest.approx(t, abs=1e-8)
+    assert pc.point[0] == pytest.approx(-2.0 + 0.5 * t, abs=1e-8)
+
+
+@pytest.mark.parametrize("offset, touches", [(0.601, False), (0.599, True), (-0.601, False)])
+def test_a_grazing_miss_by_a_millimetre_is_a_miss(offset, touches):
+    crowd = walking((5.0, offset), (-5.0, offset))
+    pc = first_person_contact(crowd, [0.0, 10.0], np.zeros((2, 2)), 0.3)
+    assert (pc is not None) == touches
+    if touches:  # first touch where |(x, 0.599)| = 0.6
+        assert pc.time == pytest.approx(5.0 - math.sqrt(0.36 - 0.599 ** 2), abs=1e-6)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(-3, 3), st.floats(-3, 3), st.floats(-3, 3), st.floats(-3, 3), st.floats(0.2, 1.5))
+def test_the_contact_is_the_first_time_the_sampled_distance_falls_below_the_radii(x0, y0, x1, y1, speed):
+    """Against dense sampling of the two straight motions: no sample before the contact is inside, and the
+    distance at the contact is the sum of the radii."""
+    crowd = walking((x0 + 6.0, y0), (x1 - 6.0, y1), speed=speed)
+    robot = np.array([[-1.0, 0.0], [1.0, 0.5]])
+    pc = first_person_contact(crowd, [0.0, 6.0], robot, 0.3)
+    ts = np.linspace(0.0, 6.0, 6001)
+    r = robot[0] + (ts[:, None] / 6.0) * (robot[1] - robot[0])
+    gap = np.array([np.hypot(*(crowd.at(t)[0] - p)) for t, p in zip(ts, r)])
+    if pc is None:
+        assert gap.min() >= 0.6 - 1e-6
+    else:
+        assert np.all(gap[ts < pc.time - 1e-3] >= 0.6 - 1e-6)
+        assert np.hypot(*(np.array(pc.point) - np.array(pc.where))) == pytest.approx(0.6, abs=1e-6)
+
+
+def test_the_crowd_walks_its_waypoints_and_refuses_bad_input():
+    crowd = Crowd([Walker((0.0, 0.0), ((1.0, 0.0), (1.0, 1.0)), speed=0.5)], model="linear", dt=0.5)
+    crowd.advance(6.0)
+    np.testing.assert_allclose(crowd.at(2.0)[0], [1.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(crowd.at(4.0)[0], [1.0, 1.0], atol=1e-12)
+    np.testing.assert_allclose(crowd.at(1.25)[0], [0.625, 0.0], atol=1e-12)  # linear between steps
+    with pytest.raises(ValueError, match="advanced to"):
+        crowd.at(10.0)
+    with pytest.raises(ValueError, match="model must be one of"):
+        Crowd([], model="social")
+    with pytest.raises(ValueError, match="waypoints must be"):
+        Walker((0, 0), (1, 2))
+    with pytest.raises(ValueError, match="walker speed"):
+        Walker((0, 0), ((1, 2),), speed=0.0)
+
+
+def test_orca_people_avoid_each_other_and_see_the_robot_only_when_visible():
+    world, crowd = circle_crossing(3, people=5)
+    crowd.advance(20.0)
+    P = np.array(crowd.positions)
+    gaps = np.hypot(*(P[:, :, None, :] - P[:, None, :, :]).transpose(3, 0, 1, 2))
+    gaps[:, np.eye(5, dtype=bool)] = np.inf
+    assert gaps.min() > 0.6 - 0.05  # ORCA keeps the bodies apart (to within its step)
+    np.testing.assert_allclose(P[-1], -P[0], atol=0.35)  # each reached the point opposite
+
+
+def open_world():
+    return world_from_dict({"name": "open", "bounds": [0, 0, 20, 10], "obstacles": [], "start": [2, 5, 0.0],
+                            "goal": [18, 5]})
+
+
+def test_a_run_among_people_ends_on_the_first_contact_with_its_kind():
+    w = open_world()
+    crowd = Crowd([Walker((18.0, 5.0), ((2.0, 5.0),), speed=1.0)], model="linear")
+    r = run(w, registry.build("fahp"), people=crowd, time_limit=60.0)
+    assert r.status == "collision" and r.contact.kind == "walker" and r.contact.what == "walker 0"
+    assert len(r.clock) == len(r.path) and np.all(np.diff(r.clock) >= 0)
+    # at the contact the bodies are exactly touching
+    at = crowd.at(r.clock[-1])[0]
+    assert np.hypot(*(r.path[-1, :2] - at)) == pytest.approx(0.6, abs=1e-6)
+    # a person who sees the robot steps aside (ORCA), and it reaches
+    seen = Crowd([Walker((18.0, 5.0), ((2.0, 5.0),), speed=1.0)], model="orca", sees_robot=True)
+    assert run(w, registry.build("fahp"), people=seen, time_limit=60.0).status == "reached"
+    # no people: the run of a world that stands still
+    a, b = run(w, registry.build("fahp")), run(w, registry.build("fahp"), people=Crowd([], model="linear"))
+    np.testing.assert_array_equal(a.path, b.path)
+    assert a.clock is None and b.clock is not None
+
+
+def test_a_run_among_people_times_out():
+    w = open_world()
+    far = Crowd([Walker((10.0, 9.0), ((10.0, 9.5),), speed=0.1)], model="linear")
+    r = run(w, registry.build("fahp"), people=far, time_limit=5.0)
+    assert r.status == "timeout" and r.clock[-1] >= 5.0
+
+
+def test_circle_crossing_is_crowdnavs():
+    world, crowd = circle_crossing(0)
+    assert world.start == (0.0, -4.0, math.pi / 2) and world.goal == (0.0, 4.0)
+    assert len(crowd) == 5 and crowd.dt == CROWDNAV["time_step"] and not crowd.sees_robot
+    # test case 0 draws from RandomState(1000): the first person's angle and noise
+    rs = np.random.RandomState(1000)
+    a, nx, ny = rs.random_sample(3)
+    np.testing.assert_allclose(crowd.walkers[0].start, (4 * math.cos(2 * math.pi * a) + nx - 0.5,
+                                                        4 * math.sin(2 * math.pi * a) + ny - 0.5))
+    for w in crowd.walkers:
+        np.testing.assert_allclose(w.waypoints[0], -np.array(w.start))
+        assert np.hypot(*w.start) == pytest.approx(4.0, abs=0.75)
+    with pytest.raises(ValueError, match="case"):
+        circle_crossing(-1)
+
+
+def test_crowd_metrics():
+    world, crowd = circle_crossing(0)
+    r = run(world, registry.build("fahp"), people=crowd, time_limit=CROWDNAV["time_limit"])
+    m = crowd_metrics(r, crowd, world.robot.radius)
+    assert m["status"] == r.status and m["time_s"] == r.clock[-1]
+    assert m["collision_person"] == (r.status == "collision")
+    assert 0.0 <= m["discomfort"] <= m["intrusion"] <= 1.0
+    if r.status == "collision":
+        assert m["min_gap_m"] == pytest.approx(0.0, abs=1e-6)
+    with pytest.raises(ValueError, match="not among people"):
+        crowd_metrics(run(open_world(), registry.build("fahp")), crowd, 0.3)
