@@ -234,7 +234,12 @@ def _cmd_navigate(args) -> int:
         raise CliError(f"--noise: {e}") from None
     if args.noise_seed < 0:
         raise CliError(f"--noise-seed must be >= 0, got {args.noise_seed}")
-    if args.world.lower().endswith((".yaml", ".yml")):  # a ROS map_server map; start and goal from its sidecar or the flags
+    crowd = None
+    if args.people is not None:
+        world, crowd = _people_scenario(args)
+    elif args.world is None:
+        raise CliError("give a world file (or --people circle, whose scenario brings its own world)")
+    elif args.world.lower().endswith((".yaml", ".yml")):  # a ROS map_server map; start and goal from its sidecar or the flags
         from .sim.gridmap import load_map_world
 
         world = load_map_world(args.world, unknown=args.unknown, start=args.start, goal=args.goal)
@@ -243,6 +248,8 @@ def _cmd_navigate(args) -> int:
     else:
         world = load_world(args.world)
     planner = registry.build(args.planner, **options)
+    if crowd is not None:
+        return _navigate_among_people(args, world, crowd, planner)
     if args.bag:
         _check_bag_out(args.bag)
         from . import bags
@@ -265,6 +272,45 @@ def _cmd_navigate(args) -> int:
     if args.out:
         with open(args.out, "w") as f:
             f.write(metrics.dumps_result(out))
+    if args.plot:
+        _plot_run(world, result, args.plot)
+    return 0
+
+
+def _people_scenario(args):
+    """The world and crowd of ``--people``: CrowdNav's circle crossing, test case ``--case``."""
+    from .experiments.crowds import circle_crossing
+
+    if args.world is not None or args.start is not None or args.goal is not None:
+        raise CliError("--people circle brings its own world, start and goal: give no world file, --start or --goal")
+    if args.case < 0:
+        raise CliError(f"--case must be >= 0, got {args.case}")
+    if not 1 <= args.people_count <= 50:
+        raise CliError(f"--people-count must be in 1..50, got {args.people_count}")
+    if args.people_visible and args.people_model != "orca":
+        raise CliError("--people-visible needs --people-model orca (only ORCA people avoid anyone)")
+    return circle_crossing(args.case, args.people_count, visible=args.people_visible, model=args.people_model)
+
+
+def _navigate_among_people(args, world, crowd, planner) -> int:
+    from .experiments.crowds import CROWDNAV, crowd_metrics
+    from .sim.loop import run
+
+    if args.bag or args.executor != "ideal" or args.noise != "none":
+        raise CliError("--people runs the planner itself, without noise: no --bag, --executor or --noise with it")
+    result = run(world, planner, people=crowd, time_limit=CROWDNAV["time_limit"])
+    m = crowd_metrics(result, crowd, world.robot.radius)
+    seen = "visible to" if crowd.sees_robot else "invisible to"
+    print(f"{result.planner} in {world.description} ({crowd.model} people, the robot {seen} them): {result.status}")
+    print(f"  time {m['time_s']:.2f} s | path {m['path_m']:.2f} m | least gap to a person {m['min_gap_m']:.3f} m | "
+          f"discomfort {m['discomfort']:.3f} | within {0.45:g} m {m['intrusion']:.3f}")
+    if args.out:
+        import json
+
+        with open(args.out, "w") as f:
+            json.dump({**m, "planner": result.planner, "world": world.name, "people": len(crowd),
+                       "model": crowd.model, "visible": crowd.sees_robot}, f, indent=1)
+            f.write("\n")
     if args.plot:
         _plot_run(world, result, args.plot)
     return 0
@@ -430,8 +476,17 @@ def build_parser() -> argparse.ArgumentParser:
     w.set_defaults(func=_cmd_weights)
 
     n = sub.add_parser("navigate", help="navigate a world with a planner and print the metrics")
-    n.add_argument("world", help="world JSON file (schema: docs/worlds.md), or a ROS map_server map YAML "
-                                 "(docs/maps.md; start and goal from its <name>.task.json or --start/--goal)")
+    n.add_argument("world", nargs="?", default=None,
+                   help="world JSON file (schema: docs/worlds.md), or a ROS map_server map YAML "
+                        "(docs/maps.md; start and goal from its <name>.task.json or --start/--goal)")
+    n.add_argument("--people", choices=("circle",), default=None,
+                   help="among people who walk: 'circle' is CrowdNav's circle crossing (its own world)")
+    n.add_argument("--people-count", type=int, default=5, help="how many people (default 5, CrowdNav's)")
+    n.add_argument("--case", type=int, default=0, help="the scenario's test case, >= 0 (default 0)")
+    n.add_argument("--people-model", choices=("orca", "linear"), default="orca",
+                   help="how the people move: ORCA (pyrvo) or blind along their waypoints (default orca)")
+    n.add_argument("--people-visible", action="store_true",
+                   help="the people see the robot and avoid it (default: invisible, CrowdNav's test)")
     n.add_argument("--start", type=float, nargs=3, metavar=("X", "Y", "TH"), default=None,
                    help="start pose [m, m, rad] on a map YAML world (overrides its task sidecar)")
     n.add_argument("--goal", type=float, nargs=2, metavar=("X", "Y"), default=None,

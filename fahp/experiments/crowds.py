@@ -115,6 +115,6 @@ def crowd_metrics(result, crowd: Crowd, radius: float, discomfort: float = CROWD
             "collision_static": result.status == "collision" and kind != "walker",
             "timeout": result.status == "timeout", "time_s": end,
             "path_m": float(np.hypot(*np.diff(path[:, :2], axis=0).T).sum()),
-            "min_gap_m": float(gap.min()) if len(gap) else float("inf"),
+            "min_gap_m": max(float(gap.min()), 0.0) if len(gap) else float("inf"),  # 0 at a contact (not -1e-9)
             "discomfort": float((dt * (gap[:-1] < discomfort)).sum() / span) if len(dt) else 0.0,
             "intrusion": float((dt * (gap[:-1] < PERSONAL_SPACE)).sum() / span) if len(dt) else 0.0}

@@ -148,3 +148,27 @@ def test_crowd_metrics():
         assert m["min_gap_m"] == pytest.approx(0.0, abs=1e-6)
     with pytest.raises(ValueError, match="not among people"):
         crowd_metrics(run(open_world(), registry.build("fahp")), crowd, 0.3)
+
+
+def test_cli_navigate_among_people(tmp_path, capsys):
+    import json
+
+    from fahp import cli
+
+    out = tmp_path / "run.json"
+    assert cli.main(["navigate", "--people", "circle", "--case", "4", "--planner", "fahp", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "CrowdNav circle crossing, test case 4, 5 people" in printed and "invisible" in printed
+    m = json.loads(out.read_text())
+    world, crowd = circle_crossing(4)
+    again = crowd_metrics(run(world, registry.build("fahp"), people=crowd, time_limit=25.0), crowd, 0.3)
+    assert m["status"] == again["status"] and m["time_s"] == again["time_s"] and m["people"] == 5
+    for bad, message in ((["--people", "circle", "x.json"], "brings its own world"),
+                         (["--people", "circle", "--people-count", "0"], "--people-count"),
+                         (["--people", "circle", "--case", "-2"], "--case"),
+                         (["--people", "circle", "--people-visible", "--people-model", "linear"], "needs --people-model orca"),
+                         (["--people", "circle", "--noise", "typical"], "without noise"),
+                         ([], "give a world file")):
+        assert cli.main(["navigate", *bad]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err, bad
