@@ -143,6 +143,11 @@ class Planner:
         is read as if it saw ``r_s`` (every reading clipped there, :meth:`robot`). Default None: the
         sensor's own range (the simulated LRF's 2 m, the paper's);
         :class:`fahp.planners.navigator.Navigator` reads a real scanner at :data:`fahp.model.R_S`.
+    period : float or None
+        [s] receding horizon: decide again every control period while driving towards the sub-goal
+        (turn towards it at the top yaw rate, then drive at top speed for what is left of the period),
+        for worlds that move (:mod:`fahp.sim.people`). Default None: the paper's one move per decision,
+        turning to face the sub-goal and checking it on the scan facing it before driving there.
 
     Attributes
     ----------
@@ -175,6 +180,7 @@ class Planner:
     clearing: bool = False
     recovery: bool = False
     r_s: float | None = None
+    period: float | None = None
     weights: np.ndarray = field(init=False, repr=False, compare=False)
     consistency: ahp.Consistency | None = field(init=False, repr=False, compare=False)
 
@@ -203,6 +209,10 @@ class Planner:
             object.__setattr__(self, "min_radius", validate.positive(self.min_radius, "min_radius"))
         if self.r_s is not None:
             object.__setattr__(self, "r_s", validate.length(self.r_s, "r_s"))
+        if self.period is not None:
+            object.__setattr__(self, "period", validate.positive(self.period, "period"))
+            if self.feasibility != "sensed":
+                raise ValueError("a receding horizon decides from each scan: it needs feasibility 'sensed'")
         if self.cost not in ahp.COST_RULES:
             raise ValueError(f"cost must be one of {ahp.COST_RULES}, got {self.cost!r}")
         if self.method == "given":
@@ -444,6 +454,8 @@ class _Run:
             if self.record is not None:
                 self.record.append(replace(ev, pose=pose.copy(), ranges=ranges.copy(),
                                            target=np.asarray(target, dtype=float).copy()))
+        if self.planner.period is not None:  # receding horizon: one control period towards it, then decide again
+            return self._period(pose, nxt, safety)
         exact = self.facing == 0.0  # the simulator's LRF has a beam exactly on the heading
         if self.sensed and (nxt[2] != pose[2] if exact else abs(wrap_angle(nxt[2] - pose[2])) > self.facing):
             self.pending = (nxt, safety)
@@ -470,6 +482,25 @@ class _Run:
             return nxt
         k = self.reach / length
         return np.array([pose[0] + k * dx, pose[1] + k * dy, nxt[2]])
+
+    def _period(self, pose, nxt, safety) -> Move:
+        """One control period towards the sub-goal ``nxt``: turn at the robot's top yaw rate to face it,
+        then, in what is left of the period, drive straight towards it at top speed (never past it). The
+        next scan decides again; the move is within the one checked clear from ``pose``."""
+        limits, period = self.robot.limits, self.planner.period
+        turn = float(wrap_angle(nxt[2] - pose[2]))
+        turning = abs(turn) / limits.omega_max
+        if turning >= period:  # the whole period turning
+            heading = float(wrap_angle(pose[2] + math.copysign(limits.omega_max * period, turn)))
+            return Move(np.array([[pose[0], pose[1], heading]]), safety=safety)
+        length = math.hypot(nxt[0] - pose[0], nxt[1] - pose[1])
+        step = min(limits.v_max * (period - turning), length)
+        k = 0.0 if length == 0.0 else step / length
+        end = np.array([pose[0] + k * (nxt[0] - pose[0]), pose[1] + k * (nxt[1] - pose[1]), nxt[2]])
+        poses = end[None] if turning == 0.0 else np.array([[pose[0], pose[1], nxt[2]], end])
+        looping = self.revisits.add(end) >= LOOP_REVISITS
+        self.turns, self.backed = 0, False
+        return Move(poses, safety=safety, stop="looping" if looping else None)
 
     def _move(self, nxt, safety, steps: int = 1) -> Move:
         looping = safety is not None and self.revisits.add(nxt) >= LOOP_REVISITS

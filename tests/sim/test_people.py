@@ -172,3 +172,29 @@ def test_cli_navigate_among_people(tmp_path, capsys):
         assert cli.main(["navigate", *bad]) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and message in err, bad
+
+
+def test_a_receding_horizon_moves_one_control_period_at_a_time():
+    import dataclasses
+
+    from fahp.planners.subgoal import Planner
+
+    w = world_from_dict({"name": "open", "bounds": [0, 0, 20, 10], "obstacles": [], "start": [2, 5, math.pi / 2],
+                         "goal": [18, 5]})  # the goal to the right: a quarter turn first
+    p = Planner("fahp", period=0.25, clearing=True)
+    r = run(w, p, people=Crowd([], model="linear"), time_limit=60.0)
+    assert r.status == "reached"
+    lim = w.robot.limits
+    steps = np.hypot(*np.diff(r.path[:, :2], axis=0).T)
+    turns = np.abs((np.diff(r.path[:, 2]) + np.pi) % (2 * np.pi) - np.pi)
+    cycle = np.diff(r.clock)
+    assert np.all(steps <= lim.v_max * 0.25 + 1e-12) and np.all(turns <= lim.omega_max * 0.25 + 1e-12)
+    # a move is a turn, a drive, or a turn then a drive within one period; each cycle lasts at most one period
+    assert np.all(cycle <= 0.25 + 1e-9)
+    assert r.path[1, 2] == pytest.approx(math.pi / 2 - lim.omega_max * 0.25)  # the quarter turn, 0.375 rad a period
+    assert r.clock[-1] == pytest.approx((math.pi / 2) / lim.omega_max + 16.0 / lim.v_max, rel=0.1)
+    assert steps.sum() == pytest.approx(16.0, rel=0.02)
+    with pytest.raises(ValueError, match="receding horizon decides from each scan"):
+        Planner(feasibility="oracle", period=0.25)
+    with pytest.raises(ValueError, match="period"):
+        dataclasses.replace(p, period=0.0)
