@@ -839,3 +839,32 @@ def replay_figure(replay, k: int | None = None, on=None):
     ax1.set_aspect("equal", adjustable="datalim")
     ax1.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
     return fig
+
+
+def people_run(ax, world, crowd, result, every: float = 2.0):
+    """A run among people on ``ax``: each person's path (thin, its body drawn every ``every`` s, lighter
+    early), the robot's path and body at the same times, its start and goal, and where it ended."""
+    from matplotlib.patches import Circle as CirclePatch
+
+    end = float(result.clock[-1])
+    times = np.arange(0.0, end + 1e-9, every)
+    P = np.array([crowd.at(t) for t in np.unique(np.concatenate([crowd.times, [end]])) if t <= end])
+    path = result.path
+    for k in range(len(crowd)):
+        ax.plot(P[:, k, 0], P[:, k, 1], color="0.45", lw=0.6, zorder=2)
+        for j, t in enumerate(times):
+            x, y = crowd.at(t)[k]
+            ax.add_patch(CirclePatch((x, y), crowd.radii[k], fc="0.55", ec="none",
+                                     alpha=0.15 + 0.6 * j / max(len(times) - 1, 1), zorder=2))
+    ax.plot(path[:, 0], path[:, 1], color=COLORS.get(result.planner, "C3"), lw=1.4, zorder=4)
+    for j, t in enumerate(times):
+        x, y = np.interp(t, result.clock, path[:, 0]), np.interp(t, result.clock, path[:, 1])
+        ax.add_patch(CirclePatch((x, y), world.robot.radius, fc="none", ec="C3", lw=0.8,
+                                 alpha=0.25 + 0.7 * j / max(len(times) - 1, 1), zorder=5))
+    ax.plot(*world.start[:2], "o", ms=5, color="k", zorder=6)
+    ax.plot(*world.goal, "*", ms=10, mfc="gold", mec="k", mew=0.5, zorder=6)
+    if result.contact is not None:
+        ax.plot(*result.contact.point, "x", ms=8, mew=1.5, color="k", zorder=7)
+    ax.set(xlabel="x [m]", ylabel="y [m]")
+    ax.set_aspect("equal", adjustable="box")
+    return ax

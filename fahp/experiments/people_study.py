@@ -1,0 +1,106 @@
+"""Among moving people, first table (notebook 13): CrowdNav's circle crossing for the planners as they are.
+
+:func:`run_people` runs :data:`PLANNERS` on CrowdNav's test cases (:func:`fahp.experiments.crowds.circle_crossing`,
+5 people, ORCA), with the robot invisible and visible to the people; one row per run with
+:func:`fahp.experiments.crowds.crowd_metrics`. The paper's one move per decision is timed as it is, a sub-goal
+planner with a receding horizon decides every 0.25 s (the family's control period). Nothing here was chosen by
+looking at its outcomes: the planners are the registry's, the receding horizon's period is CrowdNav's time
+step. :func:`summary` gives per setting and planner the success, collision and timeout rates with Wilson
+intervals (each test case an independent scenario). ``python -m fahp.experiments.people_study`` writes
+``data/results/people.csv``; notebook 13 reads it and re-runs a seeded sample.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import pandas as pd
+
+from .. import paths, validate
+from ..planners import registry
+from ..sim.loop import run
+from .crowds import CROWDNAV, circle_crossing, crowd_metrics
+from .parallel import ordered_map
+from .robustness import wilson
+
+__all__ = ["PLANNERS", "CASES", "CSV", "planner", "run_one", "run_people", "summary"]
+
+CSV = paths.RESULTS / "people.csv"
+#: CrowdNav's 500 test cases.
+CASES = CROWDNAV["test_size"]
+PERIOD = CROWDNAV["time_step"]
+
+#: label -> (registry name, options, receding horizon): the paper's FAHP_dist as it decides (one move per
+#: decision), FAHP_safe as it is, both with a receding horizon of one control period (FAHP_dist given the
+#: clearing that lets its memory forget a person who walked on), the DWA, and APF-LRF.
+PLANNERS = {
+    "FAHP_dist": ("fahp", {"preference": "dist"}, False),
+    "FAHP_safe": ("fahp_safe", {}, False),
+    "FAHP_dist receding": ("fahp", {"preference": "dist", "clearing": True}, True),
+    "FAHP_safe receding": ("fahp_safe", {}, True),
+    "DWA": ("dwa", {}, False),
+    "APF-LRF": ("apf-lrf", {}, False),
+}
+
+
+def planner(label: str):
+    """The planner of a row of :data:`PLANNERS`."""
+    name, options, receding = PLANNERS[label]
+    return registry.build(name, **options, **({"period": PERIOD} if receding else {}))
+
+
+def run_one(task) -> dict:
+    """One (visible, people, case, label) task -> one row."""
+    visible, people, case, label = task
+    world, crowd = circle_crossing(case, people, visible=visible)
+    result = run(world, planner(label), people=crowd, time_limit=CROWDNAV["time_limit"])
+    return {"setting": "visible" if visible else "invisible", "people": people, "case": case, "planner": label,
+            **crowd_metrics(result, crowd, world.robot.radius)}
+
+
+def run_people(cases: int = CASES, people: int = 5, planners=None, processes: int = 2) -> pd.DataFrame:
+    """Every planner on the first ``cases`` test cases, the robot invisible then visible: one row per run."""
+    cases = validate.integer(cases, "cases", minimum=1)
+    labels = tuple(PLANNERS) if planners is None else tuple(planners)
+    tasks = [(visible, people, case, label) for visible in (False, True) for label in labels for case in range(cases)]
+    return pd.DataFrame(ordered_map(run_one, tasks, processes=processes))
+
+
+def summary(rows: pd.DataFrame) -> pd.DataFrame:
+    """Per setting and planner: runs, success / person collision / static collision / timeout rates [%] with
+    95 % Wilson intervals on success and person collisions, the mean time of the successes [s], the mean
+    discomfort and intrusion shares and the median least gap [m]."""
+    out = []
+    for (setting, label), g in rows.groupby(["setting", "planner"], sort=False):
+        n = len(g)
+        s_lo, s_hi = wilson(int(g.success.sum()), n)
+        c_lo, c_hi = wilson(int(g.collision_person.sum()), n)
+        out.append({"setting": setting, "planner": label, "runs": n,
+                    "success_%": 100 * g.success.mean(), "success_lo": 100 * s_lo, "success_hi": 100 * s_hi,
+                    "collision_person_%": 100 * g.collision_person.mean(), "collision_lo": 100 * c_lo,
+                    "collision_hi": 100 * c_hi, "collision_static_%": 100 * g.collision_static.mean(),
+                    "timeout_%": 100 * g.timeout.mean(),
+                    "other_%": 100 * (~(g.success | g.collision_person | g.collision_static | g.timeout)).mean(),
+                    "time_s": g.time_s[g.success].mean(), "discomfort": g.discomfort.mean(),
+                    "intrusion": g.intrusion.mean(), "min_gap_m": g.min_gap_m.median()})
+    return pd.DataFrame(out)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="CrowdNav's circle crossing for the planners -> data/results/people.csv")
+    ap.add_argument("--cases", type=int, default=CASES, help=f"test cases per planner and setting (default {CASES})")
+    ap.add_argument("--processes", type=int, default=2)
+    ap.add_argument("--out", default=str(CSV))
+    args = ap.parse_args(argv)
+    tic = time.perf_counter()
+    rows = run_people(args.cases, processes=args.processes)
+    rows.to_csv(args.out, index=False, float_format="%.9g")
+    print(f"{len(rows)} runs in {(time.perf_counter() - tic) / 60:.1f} min -> {args.out}")
+    print(summary(rows).round(2).to_string(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,29 @@
+import pandas as pd
+import pytest
+
+from fahp.experiments import people_study
+from fahp.experiments.robustness import wilson
+
+
+def test_people_study_rows_and_summary():
+    rows = people_study.run_people(cases=2, planners=["FAHP_safe", "FAHP_safe receding"], processes=1)
+    assert len(rows) == 2 * 2 * 2 and set(rows.setting) == {"invisible", "visible"}
+    again = people_study.run_one((True, 5, 1, "FAHP_safe receding"))
+    row = rows[(rows.setting == "visible") & (rows.case == 1) & (rows.planner == "FAHP_safe receding")].iloc[0]
+    assert again["status"] == row.status and again["time_s"] == row.time_s
+    assert people_study.planner("FAHP_safe receding").period == people_study.PERIOD
+    assert people_study.planner("FAHP_safe").period is None
+
+
+def test_summary_hand_computed():
+    base = {"setting": "invisible", "planner": "X", "people": 5, "time_s": 10.0, "discomfort": 0.1,
+            "intrusion": 0.2, "min_gap_m": 0.5, "collision_static": False, "timeout": False}
+    rows = pd.DataFrame([{**base, "case": 0, "success": True, "collision_person": False},
+                         {**base, "case": 1, "success": False, "collision_person": True, "time_s": 4.0},
+                         {**base, "case": 2, "success": False, "collision_person": False, "timeout": True},
+                         {**base, "case": 3, "success": True, "collision_person": False, "time_s": 12.0}])
+    (s,) = people_study.summary(rows).to_dict("records")
+    assert s["runs"] == 4 and s["success_%"] == 50 and s["collision_person_%"] == 25 and s["timeout_%"] == 25
+    assert s["other_%"] == 0 and s["time_s"] == pytest.approx(11.0)
+    lo, hi = wilson(2, 4)
+    assert (s["success_lo"], s["success_hi"]) == pytest.approx((100 * lo, 100 * hi))
