@@ -34,12 +34,15 @@ PERIOD = CROWDNAV["time_step"]
 
 #: label -> (registry name, options, receding horizon): the paper's FAHP_dist as it decides (one move per
 #: decision), FAHP_safe as it is, both with a receding horizon of one control period (FAHP_dist given the
-#: clearing that lets its memory forget a person who walked on), the DWA, and APF-LRF.
+#: clearing that lets its memory forget a person who walked on), the predictive FAHP_safe (tracked clusters,
+#: O3 and the check against where they will be) with and without it, the DWA, and APF-LRF.
 PLANNERS = {
     "FAHP_dist": ("fahp", {"preference": "dist"}, False),
     "FAHP_safe": ("fahp_safe", {}, False),
     "FAHP_dist receding": ("fahp", {"preference": "dist", "clearing": True}, True),
     "FAHP_safe receding": ("fahp_safe", {}, True),
+    "FAHP_safe predictive": ("fahp_safe", {"predict": True}, False),
+    "FAHP_safe receding predictive": ("fahp_safe", {"predict": True}, True),
     "DWA": ("dwa", {}, False),
     "APF-LRF": ("apf-lrf", {}, False),
 }

@@ -32,6 +32,7 @@ from ..sim.robot import LRF, Robot
 from ..sim.shapes import World
 from .cycle import Evaluation, candidate_radii, evaluate, objectives, search
 from .memory import PointMap, hit_points
+from .movers import Tracks, move_clearance, predicted_clearance
 
 __all__ = ["PREFERENCES", "METHODS", "ROTATIONS", "O1_READINGS", "Planner", "Evaluation", "evaluate", "objectives",
            "candidate_radii", "feasible_beams", "search", "navigate", "trace", "paper_runs", "planner_meta",
@@ -148,6 +149,11 @@ class Planner:
         (turn towards it at the top yaw rate, then drive at top speed for what is left of the period),
         for worlds that move (:mod:`fahp.sim.people`). Default None: the paper's one move per decision,
         turning to face the sub-goal and checking it on the scan facing it before driving there.
+    predict : bool
+        The predictive FAHP: track the scans' person-sized clusters (:class:`fahp.planners.movers.Tracks`,
+        a constant-velocity estimate each) and refuse a move that comes within the margin of where a
+        moving one will be over the move's time; with the clearance O3 that predicted clearance counts
+        too. Needs the scans' clock (a run among people). Off by default.
 
     Attributes
     ----------
@@ -181,6 +187,7 @@ class Planner:
     recovery: bool = False
     r_s: float | None = None
     period: float | None = None
+    predict: bool = False
     weights: np.ndarray = field(init=False, repr=False, compare=False)
     consistency: ahp.Consistency | None = field(init=False, repr=False, compare=False)
 
@@ -209,6 +216,9 @@ class Planner:
             object.__setattr__(self, "min_radius", validate.positive(self.min_radius, "min_radius"))
         if self.r_s is not None:
             object.__setattr__(self, "r_s", validate.length(self.r_s, "r_s"))
+        object.__setattr__(self, "predict", validate.boolean(self.predict, "predict"))
+        if self.predict and self.feasibility != "sensed":
+            raise ValueError("a prediction tracks the scans: it needs feasibility 'sensed'")
         if self.period is not None:
             object.__setattr__(self, "period", validate.positive(self.period, "period"))
             if self.feasibility != "sensed":
@@ -418,6 +428,8 @@ class _Run:
         self.turns, self.backed = 0, False  # the recovery so far since the last move ahead
         self.episodes = 0  # recoveries started in the run
         self.facing = 0.0  # [rad] a smaller turn is none (0: headings compared exactly; a navigator's is model's)
+        self.tracks = Tracks() if planner.predict else None  # the scans' moving clusters (predictive FAHP)
+        self._predicted: dict = {}  # reach -> predicted clearance of every beam, this decision
 
     def decide(self, percept) -> Move | Stop:
         pose, ranges, valid = percept.pose, percept.ranges, getattr(percept, "valid", None)
@@ -430,11 +442,14 @@ class _Run:
             self.memory.clear_beams(pose, ranges if valid is None else np.where(valid, ranges, 0.0), sensor,
                                     model.CLEARING_TOLERANCE)
         self.memory.add(hits)
+        if self.tracks is not None:
+            self.tracks.update(getattr(percept, "stamp", None), hits)
+            self._predicted = {}
         if self.pending is not None:  # turned to face it: move if the scan facing it shows the move clear
             nxt, safety = self.pending
             self.pending = None
             nxt = self._within_reach(pose, nxt)
-            if not self.memory.segment_blocked(pose, nxt, self.r0, self.kappa, hits):
+            if not self.memory.segment_blocked(pose, nxt, self.r0, self.kappa, hits) and self._clear_ahead(pose, nxt):
                 return self._move(nxt, safety, steps=0)
             if self.record and safety is not None:  # the choice it refused is no decision of the run
                 self.record.pop()
@@ -560,11 +575,30 @@ class _Run:
         radius = self.robot.radius
         slack = self.memory.capsules_slack(pose, self.robot.sensor, reach, self.kappa,
                                            radius + model.CLEARANCE_CAP, hits)
+        if self.tracks is not None:
+            slack = np.minimum(slack, self._prediction(pose, reach))
         return slack - radius
+
+    def _clear_ahead(self, pose, nxt) -> bool:
+        """The predictive FAHP's check of the move it turned to face: clear of where the moving clusters will
+        be (always, without a prediction)."""
+        if self.tracks is None:
+            return True
+        return move_clearance(pose, nxt, self.robot.limits, self.tracks.moving(), self.r0 + 1.0) >= self.r0
+
+    def _prediction(self, pose, reach: float) -> np.ndarray:
+        """The predictive FAHP's clearance of every beam's move from the moving clusters [m], once a decision."""
+        if reach not in self._predicted:
+            self._predicted[reach] = predicted_clearance(pose, self.robot.sensor, reach, self.robot.limits,
+                                                         self.tracks.moving(), self.robot.radius + model.CLEARANCE_CAP)
+        return self._predicted[reach]
 
     def _feasible(self, pose, ranges, hits, reach: float) -> np.ndarray:
         if self.sensed:
-            return ~self.memory.capsules_blocked(pose, self.robot.sensor, reach, self.r0, self.kappa, hits)
+            free = ~self.memory.capsules_blocked(pose, self.robot.sensor, reach, self.r0, self.kappa, hits)
+            if self.tracks is not None:  # and clear of where the moving clusters will be
+                free &= self._prediction(pose, reach) >= self.r0
+            return free
         return feasible_beams(self.task.oracle, self.robot, pose, ranges, reach)
 
 

@@ -87,6 +87,9 @@ class Percept(NamedTuple):
     valid : ndarray of bool (beams,) or None
         Which beams have a valid reading (a real scanner's, REP 117: :mod:`fahp.planners.navigator`); None
         when every beam has one (the simulator's scans).
+    stamp : float or None
+        [s] the scan's time on the robot's clock, in a run among people (:mod:`fahp.sim.people`); None in a
+        world that stands still.
     """
 
     step: int
@@ -95,6 +98,7 @@ class Percept(NamedTuple):
     steps_left: int
     odom: np.ndarray | None = None
     valid: np.ndarray | None = None
+    stamp: float | None = None
 
 
 class Move(NamedTuple):
@@ -306,7 +310,8 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
             ranges = None if ranges is None else channel.ranges(ranges, robot.sensor.range)
         tic, tic_cpu = time.perf_counter(), time.process_time()
         odom = None if channel is None else channel.odometry()
-        action = mind.decide(Percept(used, seen, ranges, budget - used, odom))
+        action = mind.decide(Percept(used, seen, ranges, budget - used, odom, None,
+                                     None if people is None else clock))
         wall.append(time.perf_counter() - tic)
         cpu.append(time.process_time() - tic_cpu)
         if isinstance(action, Stop):
