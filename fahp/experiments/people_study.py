@@ -35,7 +35,8 @@ PERIOD = CROWDNAV["time_step"]
 #: label -> (registry name, options, receding horizon): the paper's FAHP_dist as it decides (one move per
 #: decision), FAHP_safe as it is, both with a receding horizon of one control period (FAHP_dist given the
 #: clearing that lets its memory forget a person who walked on), the predictive FAHP_safe (tracked clusters,
-#: O3 and the check against where they will be) with and without it, the DWA, and APF-LRF.
+#: O3 and the check against where they will be) with and without it, the DWA, APF-LRF, and the ORCA robot,
+#: which is told the people's true positions and velocities (a reference no sensor gives).
 PLANNERS = {
     "FAHP_dist": ("fahp", {"preference": "dist"}, False),
     "FAHP_safe": ("fahp_safe", {}, False),
@@ -45,6 +46,7 @@ PLANNERS = {
     "FAHP_safe receding predictive": ("fahp_safe", {"predict": True}, True),
     "DWA": ("dwa", {}, False),
     "APF-LRF": ("apf-lrf", {}, False),
+    "ORCA robot": ("orca", {}, False),  # told the people's true positions and velocities: a reference
 }
 
 

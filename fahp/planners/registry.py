@@ -18,6 +18,7 @@ from typing import NamedTuple
 from .. import model
 from .apf import APF
 from .dwa import DWA
+from .orca import OrcaRobot
 from .route import RoutePlanner, route_planner
 from .subgoal import Planner
 from .tracker import Tracker
@@ -47,6 +48,8 @@ PLANNERS = {
     "apf-lrf": Entry(APF, {"field": "sensed"}),  # APF on what its LRF has seen: the comparison on equal terms
     "unicycle": Entry(Tracker, {}),
     "dwa": Entry(DWA, {}),
+    # The ORCA reference robot (pyrvo): told the people's true positions and velocities (fahp.sim.people).
+    "orca": Entry(OrcaRobot, {}),
     # Route guidance (fahp.planners.route): a global route on the known map, the local planner follows a carrot.
     "fahp+route": Entry(RoutePlanner, {"local": route_planner("fahp")}),
     "ahp+route": Entry(RoutePlanner, {"local": route_planner("ahp")}),

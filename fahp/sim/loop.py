@@ -215,13 +215,13 @@ def budget_cap(world: World, planner, start, goal) -> int:
     return int(max(MIN_CAP, 2 * math.ceil(length / step)))
 
 
-def _task(world: World, planner, start: np.ndarray, goal: np.ndarray) -> Task:
+def _task(world: World, planner, start: np.ndarray, goal: np.ndarray, people=None) -> Task:
     knows = planner.knows
     if knows not in KNOWLEDGE:
         raise ValueError(f"planner {planner.name!r} knows {knows!r}, not one of {KNOWLEDGE}")
     return Task(start.copy(), goal.copy(), world.robot, world.bounds,
                 known_map(world) if knows in ("known map", "full map") else None,
-                Oracle(world) if knows == "full map" else None)
+                Oracle(world, people) if knows == "full map" else None)
 
 
 def _arrived(goal: np.ndarray, pose: np.ndarray, tolerance: float | None) -> bool:
@@ -284,7 +284,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
     budget = min(budget, budget_cap(world, planner, pose, target))  # no run needs more (budget_cap)
     noise = Noise() if noise is None else parse_noise(noise)
     channel = None if noise.none else Channel(noise, noise_seed, knows_map=planner.knows in ("known map", "full map"))
-    mind = planner.start(_task(world, planner, pose, target))
+    mind = planner.start(_task(world, planner, pose, target, people))
     guard = PathGuard(world, robot.radius)
     path, v, omega, safety, wall, cpu = [pose], [0.0], [0.0], [], [], []
     emergency, recoveries, used, contact = 0, 0, 0, None

@@ -27,8 +27,19 @@ class Oracle:
         The simulator's world.
     """
 
-    def __init__(self, world: World):
+    def __init__(self, world: World, people=None):
         self._world = world
+        self._people = people
+
+    def walkers(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The people who walk (:mod:`fahp.sim.people`) as they truly are now: centres (n, 2) [m], velocities
+        over their last step (n, 2) [m/s] and radii (n,) [m]; empty in a world without them."""
+        crowd = self._people
+        if crowd is None or len(crowd) == 0:
+            return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
+        pos = crowd.positions[-1]
+        vel = (pos - crowd.positions[-2]) / crowd.dt if len(crowd.positions) > 1 else np.zeros_like(pos)
+        return pos.copy(), vel, crowd.radii.copy()
 
     @property
     def obstacles(self) -> tuple[Obstacle, ...]:

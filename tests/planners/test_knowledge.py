@@ -81,9 +81,10 @@ def test_no_planner_but_the_full_map_one_reads_the_truth(name, worlds):
             assert r.path.shape[1] == 3
 
 
-def test_apf_is_the_one_declared_full_map_planner():
+def test_apf_and_the_orca_reference_are_the_declared_full_map_planners():
+    """APF as the paper gives it, and the ORCA robot, the reference told the people's true states."""
     knows = {name: registry.build(name).knows for name in registry.PLANNERS}
-    assert {n for n, k in knows.items() if k == "full map"} == {"apf"}
+    assert {n for n, k in knows.items() if k == "full map"} == {"apf", "orca"}
     assert set(knows.values()) <= set(loop.KNOWLEDGE)
 
 

@@ -198,3 +198,24 @@ def test_a_receding_horizon_moves_one_control_period_at_a_time():
         Planner(feasibility="oracle", period=0.25)
     with pytest.raises(ValueError, match="period"):
         dataclasses.replace(p, period=0.0)
+
+
+def test_the_orca_robot_knows_the_people_and_steps_round_one():
+    from fahp.planners.orca import OrcaRobot
+
+    w = open_world()
+    assert OrcaRobot().knows == "full map" and not OrcaRobot().senses
+    # a person walking at it half a metre off its line: it steps aside (the unicycle turning to ORCA's velocity)
+    seen = Crowd([Walker((18.0, 5.5), ((2.0, 5.5),), speed=1.0)], model="orca", sees_robot=True)
+    r = run(w, registry.build("orca"), people=seen, time_limit=60.0)
+    assert r.status == "reached" and r.t is not None  # a timed planner, a control period a pose
+    gaps = [np.hypot(*(p[:2] - seen.at(t)[0])) for p, t in zip(r.path, r.clock)]
+    assert min(gaps) > 0.6 and r.path[:, 1].min() < 5.0 - 0.05  # it stepped aside
+    # one walking straight at it, blind: a unicycle at 0.5 m/s cannot take ORCA's sideways step in time
+    blind = Crowd([Walker((18.0, 5.0), ((2.0, 5.0),), speed=1.0)], model="linear")
+    hit = run(w, registry.build("orca"), people=blind, time_limit=60.0)
+    assert hit.status == "collision" and hit.contact.kind == "walker"
+    static = run(w, registry.build("orca"))  # no people: straight to the goal
+    assert static.status == "reached" and np.allclose(static.path[:, 1], 5.0)
+    with pytest.raises(ValueError, match="dt"):
+        OrcaRobot(dt=0.0)
