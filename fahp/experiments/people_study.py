@@ -1,7 +1,8 @@
 """Among moving people, first table (notebook 13): CrowdNav's circle crossing for the planners as they are.
 
 :func:`run_people` runs :data:`PLANNERS` on CrowdNav's test cases (:func:`fahp.experiments.crowds.circle_crossing`,
-5 people, ORCA), with the robot invisible and visible to the people; one row per run with
+5 people, ORCA; 10 people on 100 cases for the headline planners), with the robot invisible and
+visible to the people; one row per run with
 :func:`fahp.experiments.crowds.crowd_metrics`. The paper's one move per decision is timed as it is, a sub-goal
 planner with a receding horizon decides every 0.25 s (the family's control period). Nothing here was chosen by
 looking at its outcomes: the planners are the registry's, the receding horizon's period is CrowdNav's time
@@ -25,7 +26,7 @@ from .crowds import CROWDNAV, circle_crossing, crowd_metrics
 from .parallel import ordered_map
 from .robustness import wilson
 
-__all__ = ["PLANNERS", "CASES", "CSV", "planner", "run_one", "run_people", "summary"]
+__all__ = ["PLANNERS", "CASES", "CSV", "LARGER", "HEADLINE", "planner", "run_one", "run_people", "summary"]
 
 CSV = paths.RESULTS / "people.csv"
 #: CrowdNav's 500 test cases.
@@ -65,24 +66,36 @@ def run_one(task) -> dict:
             **crowd_metrics(result, crowd, world.robot.radius)}
 
 
-def run_people(cases: int = CASES, people: int = 5, planners=None, processes: int = 2) -> pd.DataFrame:
-    """Every planner on the first ``cases`` test cases, the robot invisible then visible: one row per run."""
+#: The larger crowd (10 people), on fewer test cases, for the headline planners. Twenty do not fit: CrowdNav's
+#: placement rule (every start 0.8 m from every other start and goal, within 0.5 m of the 4 m circle) runs
+#: out of room for most test cases.
+LARGER = {10: 100}
+HEADLINE = ("FAHP_dist", "FAHP_safe", "FAHP_safe receding predictive", "DWA", "ORCA robot")
+
+
+def run_people(cases: int = CASES, people: int = 5, planners=None, processes: int = 2, larger=None) -> pd.DataFrame:
+    """Every planner on the first ``cases`` test cases of ``people`` people, the robot invisible then visible,
+    then the :data:`HEADLINE` planners on ``larger`` crowds ({people: cases}, default :data:`LARGER`):
+    one row per run."""
     cases = validate.integer(cases, "cases", minimum=1)
     labels = tuple(PLANNERS) if planners is None else tuple(planners)
     tasks = [(visible, people, case, label) for visible in (False, True) for label in labels for case in range(cases)]
+    for n, k in (LARGER if larger is None else larger).items():
+        tasks += [(visible, n, case, label) for visible in (False, True) for label in HEADLINE if label in labels
+                  for case in range(min(k, cases))]
     return pd.DataFrame(ordered_map(run_one, tasks, processes=processes))
 
 
 def summary(rows: pd.DataFrame) -> pd.DataFrame:
-    """Per setting and planner: runs, success / person collision / static collision / timeout rates [%] with
+    """Per crowd size, setting and planner: runs, success / person collision / static collision / timeout rates [%] with
     95 % Wilson intervals on success and person collisions, the mean time of the successes [s], the mean
     discomfort and intrusion shares and the median least gap [m]."""
     out = []
-    for (setting, label), g in rows.groupby(["setting", "planner"], sort=False):
+    for (people, setting, label), g in rows.groupby(["people", "setting", "planner"], sort=False):
         n = len(g)
         s_lo, s_hi = wilson(int(g.success.sum()), n)
         c_lo, c_hi = wilson(int(g.collision_person.sum()), n)
-        out.append({"setting": setting, "planner": label, "runs": n,
+        out.append({"people": people, "setting": setting, "planner": label, "runs": n,
                     "success_%": 100 * g.success.mean(), "success_lo": 100 * s_lo, "success_hi": 100 * s_hi,
                     "collision_person_%": 100 * g.collision_person.mean(), "collision_lo": 100 * c_lo,
                     "collision_hi": 100 * c_hi, "collision_static_%": 100 * g.collision_static.mean(),

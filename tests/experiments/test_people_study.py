@@ -6,8 +6,10 @@ from fahp.experiments.robustness import wilson
 
 
 def test_people_study_rows_and_summary():
-    rows = people_study.run_people(cases=2, planners=["FAHP_safe", "FAHP_safe receding"], processes=1)
-    assert len(rows) == 2 * 2 * 2 and set(rows.setting) == {"invisible", "visible"}
+    rows = people_study.run_people(cases=2, planners=["FAHP_safe", "FAHP_safe receding"], processes=1,
+                                   larger={10: 1})
+    assert len(rows) == 2 * 2 * 2 + 2 and set(rows.setting) == {"invisible", "visible"}
+    assert set(rows[rows.people == 10].planner) == {"FAHP_safe"}  # the larger crowd: headline planners only
     again = people_study.run_one((True, 5, 1, "FAHP_safe receding"))
     row = rows[(rows.setting == "visible") & (rows.case == 1) & (rows.planner == "FAHP_safe receding")].iloc[0]
     assert again["status"] == row.status and again["time_s"] == row.time_s
