@@ -12,7 +12,7 @@ symmetrically (notebook 02); :data:`D`, the fuzzification factor that
 noise asks of it (:data:`GOAL_TOLERANCE`, :data:`ARRIVAL_TOLERANCE`, :data:`MARGIN`, :data:`CLEARING_TOLERANCE`, :data:`RECOVERY_RETRIES`, :data:`BACKUP_SPEED`, :data:`STRETCH`, :data:`SAFE_DISTANCE`,
 :data:`CLEARANCE_CAP`, :data:`SAFE_RM`; docs/noise.md); and what Table 8's "steep turns" count
 (:data:`STEEP_TURN_DEG`; docs/metrics.md); and how a real scanner is read (:data:`R_S`,
-:data:`FACING_TOLERANCE`; docs/robot.md). This module imports nothing of the package.
+:data:`FACING_TOLERANCE`; docs/robot.md); and people (:data:`ORCA`, :data:`TRACK_GAP`; docs/people.md). This module imports nothing of the package.
 """
 
 from __future__ import annotations
@@ -24,7 +24,8 @@ import numpy as np
 
 __all__ = ["ROTATION", "COST_RULE", "O1", "EQUAL", "DIAGONAL", "INVERSE", "D_GRID", "D", "cost_epsilon", "sensed_clearance", "candidate_reach",
            "GOAL_TOLERANCE", "ARRIVAL_TOLERANCE", "MARGIN", "CLEARING_TOLERANCE", "RECOVERY_RETRIES", "BACKUP_SPEED", "STRETCH", "SAFE_DISTANCE", "CLEARANCE_CAP", "SAFE_RM",
-           "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG", "R_S", "FACING_TOLERANCE"]
+           "SENSE_FLOOR", "SENSE_BEAMS", "MAP_KINDS", "STEEP_TURN_DEG", "R_S", "FACING_TOLERANCE", "ORCA", "TRACK_GAP", "TRACK_WIDEST",
+           "TRACK_FASTEST"]
 
 #: The reading of the choices the paper leaves open in Eqs. 6, 14 and 16, **fitted to the paper's tables**
 #: (like the three-gap target bearing and the factory's length), selected after outcomes had been seen:
@@ -223,3 +224,17 @@ R_S = 2.0
 #: a turn that small is no turn (2 micrometres of arc at r_s). The simulator compares headings exactly, as
 #: before: a tolerance there would drop the turns of a few ulps its runs make before a final approach.
 FACING_TOLERANCE = 1e-6
+
+
+#: How ORCA moves people, and the ORCA reference robot (:mod:`fahp.sim.people`, :mod:`fahp.planners.orca`):
+#: CrowdNav's settings (``crowd_sim/envs/policy/orca.py``): neighbour distance [m], max neighbours, time
+#: horizon [s], time horizon for obstacles [s].
+ORCA = {"neighbor_dist": 10.0, "max_neighbors": 10, "time_horizon": 5.0, "time_horizon_obst": 5.0}
+
+#: The predictive FAHP's tracking (:mod:`fahp.planners.movers`), declared before its runs: neighbouring beams'
+#: ends closer than TRACK_GAP [m] are one cluster; one wider than TRACK_WIDEST [m] is a wall or a machine, not a
+#: person (a body is about 0.6 m); a person walks at most TRACK_FASTEST [m/s] (a brisk walk is 1.6 m/s), so an
+#: association needing more is none and a faster estimate is dropped.
+TRACK_GAP = 0.3
+TRACK_WIDEST = 0.8
+TRACK_FASTEST = 2.0

@@ -2,7 +2,7 @@
 will be.
 
 :class:`Tracks` cuts each scan's hit points into clusters (neighbouring beams' ends closer than
-:data:`GAP`), keeps those no wider than :data:`WIDEST` (a person, not a wall), and associates each with the
+:data:`fahp.model.TRACK_GAP`), keeps those no wider than :data:`fahp.model.TRACK_WIDEST` (a person, not a wall), and associates each with the
 nearest cluster of the scan before within what a person can walk in the time between them (greedy, nearest
 first, each used once). A cluster's velocity is the displacement of its centroid over that time (0 for a new
 one): a constant-velocity estimate. :func:`predicted_clearance` is the clearance of every candidate's move
@@ -18,26 +18,20 @@ import math
 
 import numpy as np
 
-__all__ = ["GAP", "WIDEST", "FASTEST", "Tracks", "predicted_clearance", "move_clearance", "clusters"]
+from .. import model
 
-#: [m] neighbouring beams' ends closer than this belong to one cluster.
-GAP = 0.3
-#: [m] a cluster wider than this is a wall or a machine, not a person (a person's body is about 0.6 m).
-WIDEST = 0.8
-#: [m/s] the fastest a tracked person is taken to walk (a brisk walk is 1.6 m/s): an association needing more
-#: is none, and a velocity estimate above it is dropped.
-FASTEST = 2.0
+__all__ = ["Tracks", "predicted_clearance", "move_clearance", "clusters"]
 
 
 def clusters(hits: np.ndarray) -> list[np.ndarray]:
-    """The scan's hit points (in beam order) cut where neighbouring ends are :data:`GAP` apart or more;
-    those no wider than :data:`WIDEST`."""
+    """The scan's hit points (in beam order) cut where neighbouring ends are :data:`fahp.model.TRACK_GAP`
+    apart or more; those no wider than :data:`fahp.model.TRACK_WIDEST`."""
     if len(hits) == 0:
         return []
-    cut = np.flatnonzero(np.hypot(*np.diff(hits, axis=0).T) >= GAP) + 1
+    cut = np.flatnonzero(np.hypot(*np.diff(hits, axis=0).T) >= model.TRACK_GAP) + 1
     out = []
     for part in np.split(hits, cut):
-        if np.hypot(*(part.max(axis=0) - part.min(axis=0))) <= WIDEST:
+        if np.hypot(*(part.max(axis=0) - part.min(axis=0))) <= model.TRACK_WIDEST:
             out.append(part)
     return out
 
@@ -62,14 +56,14 @@ class Tracks:
             taken_new, taken_old = set(), set()
             for flat in np.argsort(dist, axis=None, kind="stable"):
                 i, j = divmod(int(flat), dist.shape[1])
-                if dist[i, j] > FASTEST * dt:
+                if dist[i, j] > model.TRACK_FASTEST * dt:
                     break
                 if i in taken_new or j in taken_old:
                     continue
                 taken_new.add(i)
                 taken_old.add(j)
                 v = (centres[i] - self.centres[j]) / dt
-                velocities[i] = v if math.hypot(*v) <= FASTEST else 0.0
+                velocities[i] = v if math.hypot(*v) <= model.TRACK_FASTEST else 0.0
         self.time, self.points, self.centres, self.velocities = time, parts, centres, velocities
 
     def moving(self, slowest: float = 0.1):

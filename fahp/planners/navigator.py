@@ -350,7 +350,7 @@ class Navigator:
         self._check(scan)
         self._scans += 1
         pose = self._pose(pose, "pose")
-        goal = self._pose(goal, "goal")[:2] if not _is_xy(goal) else validate.array(goal, "goal")
+        goal = pose_from_msg(goal)[:2] if _is_msg(goal) else validate.array(goal, "goal")
         if goal.shape != (2,):
             raise ValueError(f"goal must be (x, y), got shape {goal.shape}")
         laser = self.laser_pose(pose)
@@ -380,7 +380,7 @@ class Navigator:
 
     @staticmethod
     def _pose(value, name: str) -> np.ndarray:
-        if hasattr(value, "pose") or hasattr(value, "position"):
+        if _is_msg(value):
             return pose_from_msg(value)
         p = validate.array(value, name)
         if p.shape != (3,):
@@ -388,5 +388,6 @@ class Navigator:
         return p
 
 
-def _is_xy(value) -> bool:
-    return not (hasattr(value, "pose") or hasattr(value, "position"))
+def _is_msg(value) -> bool:
+    """Whether ``value`` is shaped like a pose message rather than an array."""
+    return hasattr(value, "pose") or hasattr(value, "position")

@@ -86,7 +86,7 @@ class _Run:
         pyrvo, task, dt = self.pyrvo, self.task, self.planner.dt
         robot, limits = task.robot, task.robot.limits
         pose = np.asarray(percept.pose, dtype=float)
-        o = {"neighbor_dist": 10.0, "max_neighbors": 10, "time_horizon": 5.0, "time_horizon_obst": 5.0}
+        o = model.ORCA
         sim = pyrvo.RVOSimulator(dt, o["neighbor_dist"], o["max_neighbors"], o["time_horizon"],
                                  o["time_horizon_obst"], robot.radius, limits.v_max)
         me = sim.add_agent((float(pose[0]), float(pose[1])))

@@ -28,7 +28,7 @@ from .judge import CollisionError, PathGuard, first_contact
 from .lrf import scan
 from .noise import Channel, Noise, parse_noise
 from .oracle import Oracle
-from .people import first_person_contact, robot_track
+from .people import along, first_person_contact, robot_track
 from .result import NavigationResult
 from .robot import Robot
 from .shapes import World
@@ -325,7 +325,7 @@ def run(world: World, planner: Planner, *, start=None, goal=None, max_steps: int
         walker = None
         if people is not None:  # the move in time, against the people walking meanwhile
             times, xy = _timed(planner, robot, clock, pose, action)
-            people.advance(times[-1], robot=lambda t: _at(times, xy, t))
+            people.advance(times[-1], robot=lambda t: along(times, xy, t))
             walker = first_person_contact(people, times, xy, robot.radius)
         try:
             guard.check(sweep)
@@ -402,15 +402,6 @@ def _timed(planner, robot: Robot, t0: float, pose: np.ndarray, action: Move) -> 
         turn = np.abs((np.diff(p[:, 2]) + np.pi) % (2 * np.pi) - np.pi)
         steps = np.hypot(*np.diff(p[:, :2], axis=0).T) / robot.limits.v_max + turn / robot.limits.omega_max
     return robot_track(t0, pose, action.poses, steps)
-
-
-def _at(times, xy, t):
-    """The robot's centre and velocity at time ``t`` along its timed move."""
-    k = min(max(int(np.searchsorted(times, t, side="right")) - 1, 0), len(times) - 2)
-    span = times[k + 1] - times[k]
-    vel = (xy[k + 1] - xy[k]) / span if span > 0 else np.zeros(2)
-    s = 0.0 if span <= 0 else min(max((t - times[k]) / span, 0.0), 1.0)
-    return xy[k] + s * (xy[k + 1] - xy[k]), vel
 
 
 def _contact_time(times, contact, sweep_points: int) -> float:

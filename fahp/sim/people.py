@@ -18,16 +18,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import validate
+from .. import model, validate
 
-__all__ = ["PERSON_MODELS", "Walker", "Crowd", "PersonContact", "first_person_contact", "robot_track"]
+__all__ = ["PERSON_MODELS", "Walker", "Crowd", "PersonContact", "first_person_contact", "robot_track", "along"]
 
 #: How people move: ORCA (pyrvo) or along their waypoints blind to everyone.
 PERSON_MODELS = ("orca", "linear")
-
-#: CrowdNav's ORCA settings for its people (``crowd_nav/configs/env.config``, ``policy/orca.py``):
-#: neighbour distance [m], max neighbours, time horizon [s], time horizon for obstacles [s].
-ORCA = {"neighbor_dist": 10.0, "max_neighbors": 10, "time_horizon": 5.0, "time_horizon_obst": 5.0}
 
 #: [m] a person is at a waypoint once this close; the next one is its goal then.
 WAYPOINT_TOLERANCE = 0.05
@@ -147,7 +143,7 @@ class Crowd:
             import pyrvo
         except ImportError:
             raise ImportError("the ORCA people need the pyrvo package (pip install -r environment.txt)") from None
-        o = ORCA
+        o = model.ORCA
         sim = pyrvo.RVOSimulator(self.dt, o["neighbor_dist"], o["max_neighbors"], o["time_horizon"],
                                  o["time_horizon_obst"], 0.3, 1.0)
         for w in self.walkers:
@@ -241,13 +237,16 @@ def robot_track(t0: float, pose, poses, durations) -> tuple[np.ndarray, np.ndarr
     return ts, xy
 
 
-def _interp(ts, xy, t):
-    k = min(max(int(np.searchsorted(ts, t, side="right")) - 1, 0), len(ts) - 2)
+def along(ts, xy, t) -> tuple[np.ndarray, np.ndarray]:
+    """The position and velocity at time ``t`` of a point moving linearly between breakpoints ``xy`` at
+    times ``ts`` (held at the ends; velocity 0 over a breakpoint pair with no time between)."""
     if len(ts) == 1:
-        return xy[0]
+        return xy[0], np.zeros(2)
+    k = min(max(int(np.searchsorted(ts, t, side="right")) - 1, 0), len(ts) - 2)
     span = ts[k + 1] - ts[k]
     s = 0.0 if span <= 0 else min(max((t - ts[k]) / span, 0.0), 1.0)
-    return xy[k] + s * (xy[k + 1] - xy[k])
+    vel = (xy[k + 1] - xy[k]) / span if span > 0 else np.zeros(2)
+    return xy[k] + s * (xy[k + 1] - xy[k]), vel
 
 
 def first_person_contact(crowd: Crowd, robot_times, robot_xy, radius: float) -> PersonContact | None:
@@ -268,7 +267,7 @@ def first_person_contact(crowd: Crowd, robot_times, robot_xy, radius: float) -> 
         grid = np.array([t0, t0])
     R = radius + crowd.radii
     for a, b in zip(grid[:-1], grid[1:]):
-        pa, pb = _interp(ts_r, robot_xy, a), _interp(ts_r, robot_xy, b)
+        pa, pb = along(ts_r, robot_xy, a)[0], along(ts_r, robot_xy, b)[0]
         qa, qb = crowd.at(a), crowd.at(b)
         d0 = pa - qa
         e = (pb - qb) - d0
@@ -285,6 +284,6 @@ def first_person_contact(crowd: Crowd, robot_times, robot_xy, radius: float) -> 
         k = int(np.argmin(s))
         if np.isfinite(s[k]):
             t = a + s[k] * (b - a)
-            p, q = _interp(ts_r, robot_xy, t), crowd.at(t)[k]
+            p, q = along(ts_r, robot_xy, t)[0], crowd.at(t)[k]
             return PersonContact(float(t), (float(p[0]), float(p[1])), k, (float(q[0]), float(q[1])))
     return None

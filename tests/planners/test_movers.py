@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fahp.planners.movers import GAP, Tracks, clusters, move_clearance, predicted_clearance
+from fahp.model import TRACK_GAP as GAP
+from fahp.planners.movers import Tracks, clusters, move_clearance, predicted_clearance
 from fahp.planners.subgoal import Planner
 from fahp.sim.robot import LRF, UnicycleLimits
 
