@@ -19,7 +19,7 @@ import time
 
 import pandas as pd
 
-from .. import paths, validate
+from .. import model, paths, validate
 from ..planners import registry
 from ..sim.loop import run
 from .crowds import CROWDNAV, circle_crossing, crowd_metrics
@@ -36,7 +36,8 @@ PERIOD = CROWDNAV["time_step"]
 #: label -> (registry name, options, receding horizon): the paper's FAHP_dist as it decides (one move per
 #: decision), FAHP_safe as it is, both with a receding horizon of one control period (FAHP_dist given the
 #: clearing that lets its memory forget a person who walked on), the predictive FAHP_safe (tracked clusters,
-#: O3 and the check against where they will be) with and without it, the DWA, APF-LRF, and the ORCA robot,
+#: O3 and the check against where they will be) with and without it, the DWA plain and on FAHP_safe's terms,
+#: APF-LRF, and the ORCA robot,
 #: which is told the people's true positions and velocities (a reference no sensor gives).
 PLANNERS = {
     "FAHP_dist": ("fahp", {"preference": "dist"}, False),
@@ -46,6 +47,8 @@ PLANNERS = {
     "FAHP_safe predictive": ("fahp_safe", {"predict": True}, False),
     "FAHP_safe receding predictive": ("fahp_safe", {"predict": True}, True),
     "DWA": ("dwa", {}, False),
+    # the DWA on FAHP_safe's terms (the robustness study's DWA_safe): its margin, a memory that clears, a recovery
+    "DWA_safe": ("dwa", {"margin": model.MARGIN, "clearing": True, "recovery": True}, False),
     "APF-LRF": ("apf-lrf", {}, False),
     "ORCA robot": ("orca", {}, False),  # told the people's true positions and velocities: a reference
 }
